@@ -17,6 +17,7 @@ from importlib import import_module
 from typing import Any
 
 from . import animation, integrators, lie, metrics, models, phase, plotting
+from ._lmi_names import LMI_NAMES
 from ._validation import DimensionError
 from .animation import *  # noqa: F401,F403
 from .integrators import *  # noqa: F401,F403
@@ -26,26 +27,8 @@ from .models import *  # noqa: F401,F403
 from .phase import *  # noqa: F401,F403
 from .plotting import *  # noqa: F401,F403
 
-_LAZY = {
-    name: "lmi"
-    for name in (
-        "LMIError",
-        "InfeasibleError",
-        "VerificationError",
-        "Synthesis",
-        "StabilityCertificate",
-        "hinf_state_feedback",
-        "h2_state_feedback",
-        "l1_state_feedback",
-        "lyapunov_stability",
-        "mixed_hinf_h2_state_feedback",
-        "hinf_region_state_feedback",
-        "region_decay",
-        "region_disk",
-        "region_cone",
-        "region_contains",
-    )
-}
+# helpers.lmi's names, resolved on first use (see __getattr__); the list lives in _lmi_names.
+_LAZY = dict.fromkeys(LMI_NAMES, "lmi")
 
 __all__ = (
     ["DimensionError"]

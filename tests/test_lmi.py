@@ -321,3 +321,143 @@ def test_mixed_design_meets_both_bounds_independently():
         mixed_hinf_h2_state_feedback(p.A, p.B1, p.B2, p.C, _d11(p), p.D, p.C, p.D)
     with pytest.raises(ValueError, match="weights must be a pair"):
         mixed_hinf_h2_state_feedback(p.A, p.B1, p.B2, p.C, _d11(p), p.D, p.C, p.D, weights=(1, -1))
+
+
+# --------------------------------------------------------------------------- timings, solver options, sweeps
+import cvxpy as cp  # noqa: E402
+from cvxpy.reductions.solvers.solving_chain import SolvingChain  # noqa: E402
+
+from helpers.lmi import (  # noqa: E402
+    LMIError,
+    Timings,
+    VerificationError,
+    l1_lambda_sweep,
+    mixed_hinf_h2_sweep,
+)
+
+
+def test_timings_split_the_total_into_stages():
+    p = PLANTS[1]
+    one = hinf_state_feedback(p.A, p.B1, p.B2, p.C, _d11(p), p.D)
+    two = hinf_state_feedback(p.A, p.B1, p.B2, p.C, _d11(p), p.D, backoff=0.05)  # two solves
+    for t in (one.timings, two.timings):
+        stages = (t.construction, t.compile, t.solve, t.verify)
+        assert all(s > 0 for s in stages)
+        assert sum(stages) <= t.total + 1e-3  # every stage is timed inside the total (cvxpy uses time.time)
+        assert t.other == pytest.approx(t.total - sum(stages))
+    s = one.timings + two.timings
+    assert s.total == pytest.approx(one.timings.total + two.timings.total)
+    assert s.solve == pytest.approx(one.timings.solve + two.timings.solve)
+    assert Timings() + one.timings == one.timings
+
+
+@pytest.mark.filterwarnings("ignore:Solution may be inaccurate")
+def test_solver_options_reach_the_solver():
+    p = PLANTS[1]
+    # Clarabel stopped after two iterations: cvxpy status 'user_limit', reported with the time spent
+    with pytest.raises(LMIError, match="user_limit") as info:
+        hinf_state_feedback(p.A, p.B1, p.B2, p.C, _d11(p), p.D, solver_options={"max_iter": 2})
+    assert info.value.status == cp.USER_LIMIT
+    assert info.value.timings is not None and info.value.timings.total > 0
+    assert np.isfinite(info.value.value) and info.value.value > 0  # the unverified level of the last iterate
+    # SCS with a loose tolerance: "optimal" only to 1e-2, so the strict check (margin 1e-7) must refuse the
+    # point; the exception keeps the unverified value and the failing eigenvalue for diagnosis
+    opt, _ = h2_optimum(p)
+    with pytest.raises(VerificationError, match="do not satisfy the LMIs strictly") as info:
+        h2_state_feedback(p.A, p.B1, p.B2, p.C, p.D, solver="SCS", solver_options={"eps_abs": 1e-2, "eps_rel": 1e-2})
+    assert info.value.worst_lmi_eig >= 0 and info.value.status == cp.OPTIMAL
+    assert info.value.value == pytest.approx(opt, rel=5e-2)
+    assert info.value.timings.solve > 0
+
+
+@pytest.mark.parametrize(
+    "options, msg",
+    [
+        ({"no_such_setting": 1}, r"solver_options: CLARABEL rejected an option"),
+        ([("max_iter", 5)], r"solver_options must be a mapping"),
+        ({"solver": "SCS"}, r"must not contain 'solver'"),
+        ({1: 2}, r"keys must be option names"),
+    ],
+    ids=["unknown", "not-a-mapping", "solver-key", "non-str-key"],
+)
+def test_bad_solver_options(options, msg):
+    p = PLANTS[1]
+    with pytest.raises(ValueError, match=msg):
+        h2_state_feedback(p.A, p.B1, p.B2, p.C, p.D, solver_options=options)
+    with pytest.raises(ValueError, match=msg):
+        lyapunov_stability(-np.eye(2), solver_options=options)
+
+
+@pytest.mark.parametrize("p", PLANTS[:2], ids=IDS[:2])
+def test_l1_lambda_sweep_equals_rebuilt_problems(p):
+    lams = [3.0, 0.2, 1.0]  # not sorted: each point must use its own lambda
+    sweep = l1_lambda_sweep(p.A, p.B1, p.B2, p.C, _d11(p), p.D, lams)
+    assert [s.extra["lam"] for s in sweep] == lams
+    for lam, s in zip(lams, sweep):
+        ref = l1_state_feedback(p.A, p.B1, p.B2, p.C, _d11(p), p.D, lam)
+        assert s.norm == pytest.approx(ref.norm, rel=1e-6)
+        assert s.extra["mu"] == pytest.approx(ref.extra["mu"], rel=1e-5)
+        assert s.worst_lmi_eig < 0 and _hurwitz(p.A + p.B1 @ s.K)
+    assert len({round(s.norm, 6) for s in sweep}) == 3  # the bound does depend on lambda
+    if p.B2.shape[1] == 1:  # the bound holds for the sweep's own gain (worst-case input, as above)
+        Acl, Ccl = p.A + p.B1 @ sweep[2].K, p.C + p.D @ sweep[2].K
+        assert _impulse_l1(Acl, p.B2, Ccl).max() <= sweep[2].norm
+
+
+def test_mixed_sweep_equals_rebuilt_problems_and_traces_a_front():
+    p = PLANTS[1]
+    h2opt, _ = h2_optimum(p)
+    caps = [1.5 * h2opt, 1.05 * h2opt, 1.2 * h2opt]
+    sweep = mixed_hinf_h2_sweep(p.A, p.B1, p.B2, p.C, _d11(p), p.D, p.C, p.D, caps)
+    for cap, s in zip(caps, sweep):
+        ref = mixed_hinf_h2_state_feedback(p.A, p.B1, p.B2, p.C, _d11(p), p.D, p.C, p.D, h2_bound=cap)
+        assert s.norm == pytest.approx(ref.norm, rel=1e-6)
+        assert s.extra["h2"] == pytest.approx(ref.extra["h2"], rel=1e-6)
+        assert s.extra["h2_bound"] == cap and s.extra["h2"] <= cap * (1 + 1e-7)
+        Acl = p.A + p.B1 @ s.K
+        assert h2_norm(Acl, p.B2, p.C + p.D @ s.K) <= s.extra["h2"] * (1 + 1e-9)
+        assert not hamiltonian_has_axis_eig(Acl, p.B2, p.C + p.D @ s.K, _d11(p), s.norm * (1 + 1e-6))
+    by_cap = sorted(zip(caps, (s.norm for s in sweep)))
+    assert by_cap[0][1] > by_cap[1][1] > by_cap[2][1]  # a looser H2 cap buys a smaller gamma
+    with pytest.raises(InfeasibleError, match=r"h2_bound = "):
+        mixed_hinf_h2_sweep(p.A, p.B1, p.B2, p.C, _d11(p), p.D, p.C, p.D, [1.2 * h2opt, 0.9 * h2opt])
+
+
+def test_sweeps_canonicalise_once(monkeypatch):
+    # cvxpy's reduction chain (the compilation) runs once for a parametrized sweep, once per point when rebuilt
+    calls = []
+    apply = SolvingChain.apply
+    monkeypatch.setattr(SolvingChain, "apply", lambda self, *a, **k: calls.append(1) or apply(self, *a, **k))
+    p = PLANTS[1]
+    l1_lambda_sweep(p.A, p.B1, p.B2, p.C, _d11(p), p.D, [0.5, 1.0, 2.0, 4.0])
+    assert len(calls) == 1
+    mixed_hinf_h2_sweep(p.A, p.B1, p.B2, p.C, _d11(p), p.D, p.C, p.D, [3.0, 4.0, 5.0])
+    assert len(calls) == 2
+    for lam in (0.5, 1.0):
+        l1_state_feedback(p.A, p.B1, p.B2, p.C, _d11(p), p.D, lam)
+    assert len(calls) == 4
+
+
+@pytest.mark.parametrize(
+    "values, msg",
+    [
+        ([], r"lams must be a non-empty 1-D sequence"),
+        ([[0.5, 1.0]], r"lams must be a non-empty 1-D sequence"),
+        ("0.5", r"lams must be a non-empty 1-D sequence"),
+        ([0.5, -1.0], r"lams\[1\] must be a positive finite number"),
+        ([np.nan], r"lams\[0\] must be a positive finite number"),
+        ([0.5, "fast"], r"lams\[1\] must be a positive number"),
+    ],
+    ids=["empty", "2-D", "string", "negative", "nan", "word"],
+)
+def test_l1_lambda_sweep_rejects_bad_lambdas(values, msg):
+    p = PLANTS[0]
+    with pytest.raises(ValueError, match=msg):
+        l1_lambda_sweep(p.A, p.B1, p.B2, p.C, _d11(p), p.D, values)
+
+
+def test_mixed_sweep_rejects_bad_bounds():
+    p = PLANTS[1]
+    for bad, msg in (([], r"h2_bounds must be a non-empty"), ([2.0, 0.0], r"h2_bounds\[1\] must be a positive")):
+        with pytest.raises(ValueError, match=msg):
+            mixed_hinf_h2_sweep(p.A, p.B1, p.B2, p.C, _d11(p), p.D, p.C, p.D, bad)

@@ -77,6 +77,7 @@ micro quadrotor", *Proc. IEEE ICRA*, 2004.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, fields
 from typing import Any, Callable, NamedTuple, Protocol, Union, runtime_checkable
@@ -319,10 +320,17 @@ def rotor_speeds_squared(u: object, params: QuadParams) -> np.ndarray:
     return _speeds_squared(_vector("u", u, 4, "inputs u1..u4"), _check_params(params))
 
 
+@functools.lru_cache(maxsize=64)
+def _inverse_mixer_T(p: QuadParams) -> np.ndarray:
+    """``M^{-1}'`` with ``Omega^2 = u @ M^{-1}'`` (the matrix form of :func:`_speeds_squared`, for the inner loops)."""
+    return _SIGNS / (4.0 * np.array([p.b, p.b, p.b, p.d])[:, None])
+
+
 def _speeds_squared(u: np.ndarray, p: QuadParams) -> np.ndarray:
     # M^{-1} in closed form: the sign matrix S has S'S = 4 I, so M^{-1} = S' diag(1/b, 1/b, 1/b, 1/d) / 4,
     # i.e. Omega^2 = (u / (b, b, b, d)) @ S / 4 for row vectors u.
-    return (u / np.array([p.b, p.b, p.b, p.d])) @ _SIGNS / 4.0
+    bd = p.bd if type(p) is _PlantBatch else np.array([p.b, p.b, p.b, p.d])
+    return (u / bd) @ _SIGNS / 4.0
 
 
 def rotor_speeds(u: object, params: QuadParams) -> np.ndarray:
@@ -435,34 +443,35 @@ def quadcopter(t: float, x: object, u: object, params: QuadParams, w: object = N
         return _rhs(X, U, W if w is not None else None, p, out)
 
 
-def _rhs(X: np.ndarray, U: np.ndarray, W: np.ndarray | None, p: QuadParams, out: np.ndarray) -> np.ndarray:
-    vx, vy, vz = X[..., 1], X[..., 3], X[..., 5]
-    ph, dph, th, dth, ps, dps = (X[..., i] for i in range(6, 12))
-    u1, u2, u3, u4 = (U[..., i] for i in range(4))
+def _rhs(X: np.ndarray, U: np.ndarray, W: np.ndarray | None, p: Any, out: np.ndarray) -> np.ndarray:
+    # Written for few numpy calls per evaluation (it runs at every Runge-Kutta stage of a simulation).
+    # p is a QuadParams, or a _PlantBatch whose parameters are arrays of shape (m,) (one plant per member).
+    batch_p = type(p) is _PlantBatch
+    c, s = np.cos(X[..., 6::2]), np.sin(X[..., 6::2])      # of (phi, theta, psi)
+    cf, ct, cp = c[..., 0], c[..., 1], c[..., 2]
+    sf, st, sp = s[..., 0], s[..., 1], s[..., 2]
+    dph, dth, dps = X[..., 7], X[..., 9], X[..., 11]
+    u1, u2, u3, u4 = U[..., 0], U[..., 1], U[..., 2], U[..., 3]
 
-    cf, sf, ct, st, cp, sp = np.cos(ph), np.sin(ph), np.cos(th), np.sin(th), np.cos(ps), np.sin(ps)
+    out[..., 0::2] = X[..., 1::2]  # x, y, z, phi, theta, psi -> their rates
     a = u1 / p.m  # thrust acceleration along the body z axis (third column of R)
-    ax = a * (cf * st * cp + sf * sp)
-    ay = a * (cf * st * sp - sf * cp)
-    az = a * (cf * ct) - p.g
+    cfst = cf * st
+    out[..., 1] = a * (cfst * cp + sf * sp)
+    out[..., 3] = a * (cfst * sp - sf * cp)
+    out[..., 5] = a * (cf * ct) - p.g
     if W is not None:
-        ax = ax + W[..., 0] / p.m
-        ay = ay + W[..., 1] / p.m
-        az = az + W[..., 2] / p.m
+        out[..., 1:6:2] += W / (p.m_col if batch_p else p.m)
 
     # gyroscopic torque -eta_dot x h, h = J_r sum(spin_i Omega_i) e_z = -J_r Omega_d e_z
-    if p.Jr > 0:
-        Om = np.sqrt(np.clip(_speeds_squared(U, p), 0.0, None))
-        omega_d = -(Om @ _SPIN)  # Omega_d = -Omega1 + Omega2 - Omega3 + Omega4
-        gyro = p.Jr * omega_d
+    if (p.any_Jr if batch_p else p.Jr > 0):
+        Om = np.sqrt(np.maximum(_speeds_squared(U, p) if batch_p else U @ _inverse_mixer_T(p), 0.0))
+        gyro = -p.Jr * (Om @ _SPIN)  # J_r Omega_d, Omega_d = -Omega1 + Omega2 - Omega3 + Omega4
+        out[..., 7] = ((p.Iyy - p.Izz) * dth * dps + gyro * dth + p.l * u2) / p.Ixx
+        out[..., 9] = ((p.Izz - p.Ixx) * dph * dps - gyro * dph + p.l * u3) / p.Iyy
     else:
-        gyro = 0.0
-    ddph = ((p.Iyy - p.Izz) * dth * dps + gyro * dth + p.l * u2) / p.Ixx
-    ddth = ((p.Izz - p.Ixx) * dph * dps - gyro * dph + p.l * u3) / p.Iyy
-    ddps = ((p.Ixx - p.Iyy) * dph * dth + u4) / p.Izz
-
-    for i, c in enumerate((vx, ax, vy, ay, vz, az, dph, ddph, dth, ddth, dps, ddps)):
-        out[..., i] = c
+        out[..., 7] = ((p.Iyy - p.Izz) * dth * dps + p.l * u2) / p.Ixx
+        out[..., 9] = ((p.Izz - p.Ixx) * dph * dps + p.l * u3) / p.Iyy
+    out[..., 11] = ((p.Ixx - p.Iyy) * dph * dth + u4) / p.Izz
     return out
 
 
@@ -865,7 +874,10 @@ class GainSchedule(Protocol):
     ``t`` is the time in s and ``x`` the absolute state, (12,) or a batch
     (m, 12). The method is called at every Runge–Kutta stage, so it must be a
     function of (t, x) only (no internal memory): a mass schedule m(t) that
-    selects among precomputed gains qualifies.
+    selects among precomputed gains qualifies. A schedule that switches at
+    given times should list them in a ``breakpoints`` attribute (grid points):
+    :func:`simulate_state_feedback` then restarts the integration there and
+    the switch is integrated exactly (see its Notes).
     """
 
     def gain(self, t: float, x: np.ndarray) -> np.ndarray: ...
@@ -944,6 +956,33 @@ def _as_gain_function(K: object) -> tuple[Callable[[float, np.ndarray], np.ndarr
     return (lambda t, x: Ka), Ka
 
 
+def _constant(value: Any) -> Callable[[float], Any]:
+    """``t -> value``, marked as constant between (no) breakpoints."""
+    def f(t: float) -> Any:
+        return value
+    f._piecewise_constant = True  # type: ignore[attr-defined]
+    return f
+
+
+def _constant_between_breakpoints(source: object) -> bool:
+    """True if a time-dependent input is constant between consecutive entries of its ``breakpoints``.
+
+    Such an input (a gust, a payload profile's plant or feed-forward, a gain schedule played back
+    from samples, a constant) is evaluated once per integration segment instead of at every stage.
+    Objects declare it with a true ``_piecewise_constant`` attribute (a gain schedule so marked
+    must not depend on the state).
+    """
+    return source is None or type(source) is GustScenario or bool(getattr(source, "_piecewise_constant", False))
+
+
+def _on_segment(fn: Callable, constant: bool, t_seg: float, *args: Any) -> Callable:
+    """``fn`` on one integration segment: its value at ``t_seg`` if it is constant there, else ``fn`` itself."""
+    if not constant:
+        return fn
+    value = fn(t_seg, *args)
+    return lambda *a: value
+
+
 def _apply_gain(Kt: np.ndarray, dx: np.ndarray) -> np.ndarray:
     Kt = np.asarray(Kt, dtype=float)
     if Kt.shape[-2:] != (4, 12):
@@ -956,43 +995,117 @@ def _apply_gain(Kt: np.ndarray, dx: np.ndarray) -> np.ndarray:
 def _time_function(name: str, value: object, shape: tuple[int, ...]) -> Callable[[float], Any]:
     """A constant array or a callable of t, as a callable of t."""
     if value is None:
-        return lambda t: None
+        return _constant(None)
     if callable(value):
         return value
     arr = as_finite_array(name, value)
     if arr.shape[-len(shape):] != shape:
         raise DimensionError(f"{name} must have shape {shape} or (m,) + {shape}, or be a callable of t; got {arr.shape}")
-    return lambda t: arr
+    return _constant(arr)
 
 
-def _plant_params(plant_params: object, default: QuadParams) -> Callable[[float], QuadParams]:
+def _plant_params(plant_params: object, default: QuadParams, batch: int | None = None) -> Callable[[float], Any]:
+    """``plant_params`` as a callable of t: a QuadParams, or a :class:`_PlantBatch` for a list (one per member)."""
     if plant_params is None:
-        return lambda t: default
+        return _constant(default)
     if isinstance(plant_params, QuadParams):
-        return lambda t: plant_params
+        return _constant(plant_params)
+    if isinstance(plant_params, (list, tuple)):
+        if batch is None or len(plant_params) != batch:
+            raise DimensionError(f"a list of plant_params needs one per batch member ({batch} simulations); "
+                                 f"got {len(plant_params)}")
+        return _StackedPlant(list(plant_params))
     if callable(plant_params):
         return plant_params
-    raise TypeError(f"plant_params must be a QuadParams or a callable t -> QuadParams; got {type(plant_params).__name__}")
+    raise TypeError(f"plant_params must be a QuadParams, a callable t -> QuadParams or a list of them; "
+                    f"got {type(plant_params).__name__}")
 
 
-def _segments(t: np.ndarray, w: object) -> list[tuple[int, int]]:
-    """Index ranges [a, b] of t between the breakpoints of w (which must be grid points)."""
-    cuts = [0, t.size - 1]
-    for bp in getattr(w, "breakpoints", ()) or ():
-        bp = float(bp)
-        if not t[0] < bp < t[-1]:
-            continue
-        k = int(np.argmin(np.abs(t - bp)))
-        if abs(t[k] - bp) > 1e-9 * max(1.0, abs(bp)):
-            raise ValueError(f"w.breakpoints must lie on the time grid t (the jump at {bp:g} s falls between "
-                             f"t[{k}] = {t[k]:g} s and its neighbour); use scenario.time_grid(h)")
-        cuts.append(k)
-    cuts = sorted(set(cuts))
-    return list(zip(cuts[:-1], cuts[1:]))
+class _PlantBatch:
+    """The parameters of m plants as arrays of shape (m,), for :func:`_rhs` (one plant per batch member)."""
+
+    def __init__(self, members: list[QuadParams]) -> None:
+        self.members = members
+        self.size = len(members)
+        for f in fields(QuadParams):
+            setattr(self, f.name, np.array([getattr(q, f.name) for q in members]))
+        self.m_col = self.m[:, None]
+        self.bd = np.stack([self.b, self.b, self.b, self.d], axis=-1)  # (m, 4)
+        self.any_Jr = bool(np.any(self.Jr > 0))
+
+
+class _StackedPlant:
+    """One plant per batch member (QuadParams or callables t -> QuadParams): called with t, a :class:`_PlantBatch`.
+
+    Each distinct source is called once per evaluation; the batch is cached on the parameter
+    values (QuadParams is hashable), so a piecewise-constant plant builds it once per piece.
+    """
+
+    def __init__(self, plants: list) -> None:
+        sources: list = []
+        self.index: list[int] = []
+        for i, q in enumerate(plants):
+            if not (isinstance(q, QuadParams) or callable(q)):
+                raise TypeError(f"plant_params[{i}] must be a QuadParams or a callable t -> QuadParams; "
+                                f"got {type(q).__name__}")
+            for j, src in enumerate(sources):
+                if src is q:
+                    break
+            else:
+                j = len(sources)
+                sources.append(q)
+            self.index.append(j)
+        self.sources = sources
+        self.breakpoints = tuple(sorted({b for q in sources for b in _breakpoints(q)}))
+        self._piecewise_constant = all(isinstance(q, QuadParams) or _constant_between_breakpoints(q) for q in sources)
+        self._cache: dict[tuple, _PlantBatch] = {}
+
+    def __call__(self, t: float) -> _PlantBatch:
+        values = tuple(q if isinstance(q, QuadParams) else q(t) for q in self.sources)
+        batch = self._cache.get(values)
+        if batch is None:
+            for q in values:
+                _check_params(q)
+            if len(self._cache) > 64:
+                self._cache.clear()
+            batch = self._cache[values] = _PlantBatch([values[j] for j in self.index])
+        return batch
+
+
+def _breakpoints(source: object) -> tuple[float, ...]:
+    """The ``breakpoints`` attribute of a time-dependent input (times in s where it jumps), or ()."""
+    if source is None or isinstance(source, (np.ndarray, QuadParams)):
+        return ()
+    return tuple(float(b) for b in (getattr(source, "breakpoints", ()) or ()))
+
+
+def _segments(t: np.ndarray, sources: Mapping[str, object]) -> list[tuple[int, int]]:
+    """Index ranges [a, b] of t between the breakpoints of the inputs (which must be grid points).
+
+    ``sources`` maps an argument's name (for the message) to the input; an input without
+    a ``breakpoints`` attribute adds none.
+    """
+    cuts = {0, t.size - 1}
+    for name, source in sources.items():
+        for bp in _breakpoints(source):
+            if not t[0] < bp < t[-1]:
+                continue
+            k = int(np.argmin(np.abs(t - bp)))
+            if abs(t[k] - bp) > 1e-9 * max(1.0, abs(bp)):
+                raise ValueError(f"{name}.breakpoints must lie on the time grid t (the jump at {bp:g} s falls between "
+                                 f"t[{k}] = {t[k]:g} s and its neighbour); use scenario.time_grid(h)")
+            cuts.add(k)
+    cuts_sorted = sorted(cuts)
+    return list(zip(cuts_sorted[:-1], cuts_sorted[1:]))
 
 
 class _StackedWind:
-    """One wind per batch member: called with a time it returns shape (m, 3); its breakpoints are the union."""
+    """One wind per batch member: called with a time it returns shape (m, 3); its breakpoints are the union.
+
+    When every member is a :class:`GustScenario` or None (the usual case), the pulses are
+    evaluated for the whole batch at once from arrays of their forces and on/off times,
+    with the same comparisons as :meth:`GustScenario.__call__` (so the values are identical).
+    """
 
     def __init__(self, winds: list) -> None:
         for i, w in enumerate(winds):
@@ -1000,9 +1113,18 @@ class _StackedWind:
                 raise TypeError(f"w[{i}] must be None, a GustScenario or a callable w(t); got {type(w).__name__}")
         self.winds = list(winds)
         self.breakpoints = tuple(sorted({float(b) for w in winds for b in (getattr(w, "breakpoints", ()) or ())}))
-        self.vectorized = all(w is None or isinstance(w, GustScenario) for w in winds)
+        self.vectorized = all(w is None or type(w) is GustScenario for w in winds)
+        self._piecewise_constant = all(_constant_between_breakpoints(w) for w in winds)
+        if self.vectorized:
+            self._force = np.array([np.zeros(3) if w is None else w.force for w in winds], dtype=float)
+            self._start = np.array([np.inf if w is None else w.start for w in winds], dtype=float)
+            self._stop = np.array([np.inf if w is None else w.start + w.duration for w in winds], dtype=float)
 
     def __call__(self, t: object) -> np.ndarray:
+        if self.vectorized:
+            tt = np.asarray(t, dtype=float)[..., None]              # shape s + (1,)
+            on = (tt >= self._start) & (tt < self._stop)           # s + (m,)
+            return on[..., None] * self._force                     # s + (m, 3)
         shape = np.shape(t) + (3,)
         return np.stack([np.zeros(shape) if w is None else np.broadcast_to(w(t), shape) for w in self.winds], axis=-2)
 
@@ -1017,21 +1139,69 @@ def _as_wind(w: object, batch: int | None) -> object:
     return w
 
 
-def _integrate(make_f: Callable[[Callable[[float], Any]], Callable], s0: np.ndarray, t: np.ndarray,
-               w: object) -> np.ndarray:
-    """rk4 on each segment between the wind's breakpoints; inside a segment the wind is evaluated
-    at times clipped into the open segment, so a piecewise-constant wind is integrated exactly."""
-    wind = _time_function("w", w, (3,))
+def _plant_rhs(X: np.ndarray, U: np.ndarray, W: object, p: object) -> np.ndarray:
+    """:func:`quadcopter` for the simulation loops: the same right-hand side, checks only what can vary.
+
+    ``X`` comes from the integrator and ``U`` from the control law (arrays); a wind, a plant or
+    shapes outside the common case (one u and at most one w per state) go through
+    :func:`quadcopter`, which checks them and names what is wrong. Overflow warnings are the
+    caller's to silence (:func:`_integrate` does, for the whole integration).
+    """
+    if W is not None:
+        W = np.asarray(W, dtype=float)
+    lead = X.shape[:-1]
+    batch_p = type(p) is _PlantBatch
+    if (not (type(p) is QuadParams or (batch_p and lead == (p.size,)))
+            or U.shape[:-1] != lead or U.shape[-1:] != (4,) or X.shape[-1:] != (12,)
+            or (W is not None and (W.shape[-1:] != (3,) or W.shape[:-1] not in ((), lead) or not np.isfinite(W).all()))):
+        if not batch_p:
+            return quadcopter(0.0, X, U, p, w=W)
+        # one plant per member: check the shapes with the first member's parameters (the message names
+        # the argument), then require the full batch everywhere
+        quadcopter(0.0, X, U, p.members[0], w=W)
+        if lead != (p.size,) or U.shape[:-1] != lead or (W is not None and W.shape[:-1] not in ((), lead)):
+            raise DimensionError(f"with one plant per batch member ({p.size}), x and u must be batches of {p.size}; "
+                                 f"got x {X.shape}, u {U.shape}")
+    return _rhs(X, U, W, p, np.empty(X.shape))  # the caller sets np.errstate (see _integrate)
+
+
+def _saturation(p: QuadParams, omega_max: float | None) -> Callable[[np.ndarray], np.ndarray] | None:
+    """``u -> saturate_rotors(u, p, omega_max)`` with the checks and the mixer done once (None: ideal)."""
+    if omega_max is None:
+        return None
+    saturate_rotors(np.zeros(4), p, omega_max)  # validates omega_max
+    w2max = float(as_finite_array("omega_max", omega_max)) ** 2
+    M_T = mixer(p).T
+
+    def actuate(u: np.ndarray) -> np.ndarray:  # the arithmetic of saturate_rotors
+        return np.clip(_speeds_squared(u, p), 0.0, w2max) @ M_T
+
+    return actuate
+
+
+def _clipped_clock(lo: float, hi: float) -> Callable[[float], float]:
+    """Stage time -> the same time moved into the open segment (lo, hi) by a relative 1e-9."""
+    d = 1e-9 * (hi - lo)
+    lo_d, hi_d = lo + d, hi - d
+    return lambda tt: min(max(tt, lo_d), hi_d)
+
+
+def _integrate(make_f: Callable[[Callable[[float], float]], Callable], s0: np.ndarray, t: np.ndarray,
+               sources: Mapping[str, object]) -> np.ndarray:
+    """rk4 on each segment between the breakpoints of the inputs.
+
+    ``make_f(clock)`` builds the right-hand side of one segment; it must evaluate every
+    time-dependent input (wind, plant, feed-forward, the time argument of a gain schedule)
+    at ``clock(t)``, the stage time moved into the open segment. A piecewise-constant input
+    whose jumps are breakpoints is then constant on each segment, and integrated exactly;
+    a smooth input sees a time shifted by at most 1e-9 of the segment length.
+    """
     S = np.empty((t.size,) + s0.shape)
     S[0] = s0
-    for a, b in _segments(t, w):
-        lo, hi = t[a], t[b]
-        d = 1e-9 * (hi - lo)
-
-        def wind_seg(tt: float, lo: float = lo, hi: float = hi, d: float = d) -> Any:
-            return wind(min(max(tt, lo + d), hi - d))
-
-        S[a:b + 1] = rk4(make_f(wind_seg), S[a], t[a:b + 1])
+    # a state that blows up is reported by rk4's NonFiniteStateError (with its step), not by numpy warnings
+    with np.errstate(over="ignore", invalid="ignore"):
+        for a, b in _segments(t, sources):
+            S[a:b + 1] = rk4(make_f(_clipped_clock(t[a], t[b])), S[a], t[a:b + 1])
     return S
 
 
@@ -1080,9 +1250,7 @@ def simulate_state_feedback(
         Initial absolute state (default ``x_eq``).
     w : callable ``w(t)``, :class:`GustScenario`, or a list of them, optional
         Wind force, N, shape (3,) or (m, 3); a list gives one wind per batch
-        member (None for no wind). If a wind has a ``breakpoints`` attribute
-        (times where it jumps, on the grid), the integration restarts there so
-        the jumps are exact.
+        member (None for no wind).
     x_eq : array_like, shape (12,), optional
         Target state (default hover at the origin, :func:`hover_state`).
     u_eq : array_like, shape (4,) or (m, 4), or callable ``u_eq(t)``, optional
@@ -1092,9 +1260,11 @@ def simulate_state_feedback(
         Rotor speed limit, rad/s: the applied input is :func:`saturate_rotors`
         of the commanded one (rotor speeds clipped to ``[0, omega_max]``).
         Default: ideal actuators (any u, even a negative squared rotor speed).
-    plant_params : QuadParams or callable ``t -> QuadParams``, optional
+    plant_params : QuadParams or callable ``t -> QuadParams``, or a list of them, optional
         The simulated plant, if it differs from the controller's model (model
-        mismatch; a time-varying mass). Default ``params``.
+        mismatch; a time-varying mass). Default ``params``. A list gives one
+        plant per batch member (e.g. constant-mass and payload-drop flights in
+        one run).
 
     Returns
     -------
@@ -1107,6 +1277,18 @@ def simulate_state_feedback(
         Bad shapes, a bad grid, breakpoints off the grid.
     NonFiniteStateError
         The simulation blew up (the message names the step).
+
+    Notes
+    -----
+    Jumps. If the wind, ``plant_params``, ``u_eq`` or the gain schedule ``K`` has a
+    ``breakpoints`` attribute (times in s where it jumps; they must be grid points, e.g.
+    :attr:`GustScenario.breakpoints`), the integration restarts at every one of them, and
+    inside each segment all four are evaluated at the stage time moved into the open
+    segment (by a relative 1e-9). A piecewise-constant input (a gust, a payload drop, a
+    switched gain) is therefore constant within every RK4 step and the result keeps the
+    method's fourth order; without declared breakpoints the last stage of the step that
+    ends at a jump would see the new value, a local error of order h at each jump.
+    A smooth input is evaluated at the stage times (to within the 1e-9 shift).
 
     Examples
     --------
@@ -1124,9 +1306,7 @@ def simulate_state_feedback(
         raise DimensionError(f"x_eq must have shape (12,); got {xe.shape}")
     gain, K_const = _as_gain_function(K)
     ueq = _time_function("u_eq", hover_input(p) if u_eq is None else u_eq, (4,))
-    plant = _plant_params(plant_params, p)
-    if omega_max is not None:
-        saturate_rotors(np.zeros(4), p, omega_max)  # validates omega_max
+    actuate = _saturation(p, omega_max)
     x_init = np.array(xe if x0 is None else as_finite_array("x0", x0), dtype=float)
     if x_init.shape[-1:] != (12,) or x_init.ndim > 2:
         raise DimensionError(f"x0 must have shape (12,) or (m, 12); got {x_init.shape}")
@@ -1136,31 +1316,57 @@ def simulate_state_feedback(
         raise DimensionError(f"a batch of {K_const.shape[0]} gains needs x0 of shape (12,) or ({K_const.shape[0]}, 12); "
                              f"got {x_init.shape}")
 
-    w = _as_wind(w, None if x_init.ndim == 1 else x_init.shape[0])
+    batch = None if x_init.ndim == 1 else x_init.shape[0]
+    w = _as_wind(w, batch)
+    wind = _time_function("w", w, (3,))
+    plant = _plant_params(plant_params, p, batch)
 
     def command(tk: float, x: np.ndarray) -> np.ndarray:
         return ueq(tk) + _apply_gain(gain(tk, x), x - xe)
 
-    def actuate(u: np.ndarray) -> np.ndarray:
-        return u if omega_max is None else saturate_rotors(u, p, omega_max)
+    # one stage through the checks first: wrong shapes of u_eq, w, the gain or the plants are named here
+    u0 = np.asarray(command(tt[0], x_init), dtype=float)
+    with np.errstate(over="ignore", invalid="ignore"):
+        _plant_rhs(x_init, u0 if actuate is None else actuate(u0), wind(tt[0]), plant(tt[0]))
 
-    def make_f(wind: Callable[[float], Any]) -> Callable[[float, np.ndarray], np.ndarray]:
+    const = {name: _constant_between_breakpoints(v) for name, v in (("w", wind), ("u_eq", ueq), ("plant", plant))}
+    const["K"] = K_const is not None or _constant_between_breakpoints(K)
+
+    def make_f(clock: Callable[[float], float]) -> Callable[[float, np.ndarray], np.ndarray]:
+        # inputs constant on this segment are evaluated once, the others at every stage (at clock(t))
+        t_seg = clock(-np.inf)
+        wind_s, ueq_s, plant_s = (_on_segment(fn, const[n], t_seg) for n, fn in
+                                  (("w", wind), ("u_eq", ueq), ("plant", plant)))
+        gain_s = _on_segment(gain, const["K"], t_seg, x_init)
+
         def f(tk: float, x: np.ndarray) -> np.ndarray:
-            return quadcopter(tk, x, actuate(command(tk, x)), plant(tk), w=wind(tk))
+            tc = clock(tk)
+            u = ueq_s(tc) + _apply_gain(gain_s(tc, x), x - xe)
+            return _plant_rhs(x, u if actuate is None else actuate(u), wind_s(tc), plant_s(tc))
         return f
 
-    X = _integrate(make_f, x_init, tt, w)
+    sources = {"w": w, "plant_params": plant, "u_eq": u_eq, "K": K}
+    X = _integrate(make_f, x_init, tt, sources)
     lead = X.shape[1:-1]
     if K_const is not None and not callable(u_eq):
         U_eq = np.broadcast_to(ueq(0.0), X.shape[:-1] + (4,)).copy()
         U_cmd = U_eq + _apply_gain(K_const if K_const.ndim == 2 else K_const[None], X - xe)
+    elif const["K"] and const["u_eq"]:  # both constant between breakpoints: one evaluation per segment
+        U_eq = np.empty(X.shape[:-1] + (4,))
+        U_cmd = np.empty_like(U_eq)
+        segs = _segments(tt, sources)
+        for a, b in segs:
+            rows = slice(a, b + 1 if b == tt.size - 1 else b)  # right-continuous: t[b] belongs to the next one
+            Kt = np.asarray(gain(tt[a], X[a]), dtype=float)
+            U_eq[rows] = ueq(tt[a])
+            U_cmd[rows] = U_eq[rows] + _apply_gain(Kt if Kt.ndim == 2 else Kt[None], X[rows] - xe)
     else:
         U_eq = np.empty(X.shape[:-1] + (4,))
         U_cmd = np.empty_like(U_eq)
         for k, tk in enumerate(tt):
             U_eq[k] = ueq(tk)
             U_cmd[k] = U_eq[k] + _apply_gain(gain(tk, X[k]), X[k] - xe)
-    U = actuate(U_cmd)
+    U = U_cmd if actuate is None else actuate(U_cmd)
     return ClosedLoopResponse(tt, X, U, U_cmd, U_eq, _wind_samples(w, tt, lead), xe, p,
                               None if omega_max is None else float(omega_max))
 
@@ -1195,21 +1401,24 @@ class PIDGains:
 
 
 def _pid(x: np.ndarray, xi: np.ndarray, p: QuadParams, k: PIDGains, ref: tuple, literal: bool):
-    x_d, y_d, z_d, psi_d = ref
-    ex, ey, ez = x_d - x[..., 0], y_d - x[..., 2], z_d - x[..., 4]
-    ax_d = k.kp_pos * ex + k.ki_pos * xi[..., 0] - k.kd_pos * x[..., 1]   # desired accelerations, m/s^2
-    ay_d = k.kp_pos * ey + k.ki_pos * xi[..., 1] - k.kd_pos * x[..., 3]
+    # vectorised over the axes (it runs at every Runge-Kutta stage); element by element the same
+    # arithmetic as the loops of pid_law's docstring
+    lead = np.broadcast_shapes(x.shape[:-1], xi.shape[:-1])
+    psi_d = ref[3]
+    e = np.empty(lead + (6,))  # errors of x, y, z, phi, theta, psi
+    e[..., :3] = np.asarray(ref[:3], dtype=float) - x[..., 0:5:2]
+    a_d = k.kp_pos * e[..., :2] + k.ki_pos * xi[..., :2] - k.kd_pos * x[..., 1:4:2]  # desired accelerations, m/s^2
+    ax_d, ay_d = a_d[..., 0], a_d[..., 1]
     scale = 1.0 if literal else 1.0 / p.g                # m/u1 at hover
     s_psi, c_psi = np.sin(x[..., 10]), np.cos(x[..., 10])
-    phi_d = scale * (ax_d * s_psi - ay_d * c_psi)
-    theta_d = scale * (ax_d * c_psi + ay_d * s_psi)
-    e_phi, e_theta, e_psi = phi_d - x[..., 6], theta_d - x[..., 8], psi_d - x[..., 10]
-    u1 = (p.m * p.g + k.kp_z * ez + k.ki_z * xi[..., 2] - k.kd_z * x[..., 5]) / (
-        np.cos(x[..., 6]) * np.cos(x[..., 8]))
-    u2 = k.kp_att * e_phi + k.ki_att * xi[..., 3] - k.kd_att * x[..., 7]
-    u3 = k.kp_att * e_theta + k.ki_att * xi[..., 4] - k.kd_att * x[..., 9]
-    u4 = k.kp_att * e_psi + k.ki_att * xi[..., 5] - k.kd_att * x[..., 11]
-    return np.stack([u1, u2, u3, u4], axis=-1), np.stack([ex, ey, ez, e_phi, e_theta, e_psi], axis=-1)
+    e[..., 3] = scale * (ax_d * s_psi - ay_d * c_psi) - x[..., 6]    # phi_d - phi
+    e[..., 4] = scale * (ax_d * c_psi + ay_d * s_psi) - x[..., 8]    # theta_d - theta
+    e[..., 5] = psi_d - x[..., 10]
+    c = np.cos(x[..., 6:9:2])                                         # cos phi, cos theta
+    u = np.empty(lead + (4,))
+    u[..., 0] = (p.m * p.g + k.kp_z * e[..., 2] + k.ki_z * xi[..., 2] - k.kd_z * x[..., 5]) / (c[..., 0] * c[..., 1])
+    u[..., 1:] = k.kp_att * e[..., 3:] + k.ki_att * xi[..., 3:] - k.kd_att * x[..., 7::2]
+    return u, e
 
 
 def _check_ref(ref: object) -> tuple[float, float, float, float]:
@@ -1289,18 +1498,40 @@ def pid_closed_loop(
     """
     p = _check_params(params)
     k = PIDGains() if gains is None else gains
-    r = _check_ref(ref)
-    plant = _plant_params(plant_params, p)
-    wind = _time_function("w", w, (3,))
+    return _pid_loop(p, k, _check_ref(ref), bool(literal), actuator, _plant_params(plant_params, p),
+                     _time_function("w", w, (3,)))
+
+
+def _pid_loop(p: QuadParams, k: PIDGains, r: tuple, literal: bool,
+              actuator: Callable[[np.ndarray], np.ndarray] | None, plant: Callable[[float], QuadParams],
+              wind: Callable[[float], Any], clock: Callable[[float], float] | None = None,
+              ) -> Callable[[float, np.ndarray], np.ndarray]:
+    """The PID closed loop ``f(t, s)``; with a ``clock``, plant and wind are evaluated at ``clock(t)``."""
+
+    if clock is not None:  # inputs constant on this segment are evaluated once
+        t_seg = clock(-np.inf)
+        wind = _on_segment(wind, _constant_between_breakpoints(wind), t_seg)
+        plant = _on_segment(plant, _constant_between_breakpoints(plant), t_seg)
 
     def f(t: float, s: np.ndarray) -> np.ndarray:
+        tc = t if clock is None else clock(t)
         x, xi = s[..., :12], s[..., 12:]
         u, e = _pid(x, xi, p, k, r, literal)
         if actuator is not None:
             u = actuator(u)
-        return np.concatenate([quadcopter(t, x, u, plant(t), w=wind(t)), e], axis=-1)
+        out = np.empty(s.shape)
+        out[..., :12] = _plant_rhs(x, np.asarray(u, dtype=float), wind(tc), plant(tc))
+        out[..., 12:] = e
+        return out
 
-    return f
+    if clock is not None:  # inside _integrate, which silences overflow warnings
+        return f
+
+    def f_quiet(t: float, s: np.ndarray) -> np.ndarray:
+        with np.errstate(over="ignore", invalid="ignore"):
+            return f(t, s)
+
+    return f_quiet
 
 
 def simulate_pid(
@@ -1320,7 +1551,8 @@ def simulate_pid(
     Parameters
     ----------
     params, t, x0, w, omega_max, plant_params
-        As in :func:`simulate_state_feedback`.
+        As in :func:`simulate_state_feedback` (a list of plants gives one per batch member;
+        jumps of the wind and of the plant listed as ``breakpoints`` are integrated exactly).
     gains, ref
         As in :func:`pid_law`; the target state is hover at ``ref``.
 
@@ -1336,15 +1568,18 @@ def simulate_pid(
     x_init = np.array(xe if x0 is None else as_finite_array("x0", x0), dtype=float)
     if x_init.shape[-1:] != (12,) or x_init.ndim > 2:
         raise DimensionError(f"x0 must have shape (12,) or (m, 12); got {x_init.shape}")
-    actuator = None if omega_max is None else (lambda u: saturate_rotors(u, p, omega_max))
-    if omega_max is not None:
-        saturate_rotors(np.zeros(4), p, omega_max)
-    w = _as_wind(w, None if x_init.ndim == 1 else x_init.shape[0])
+    actuator = _saturation(p, omega_max)
+    k = PIDGains() if gains is None else gains
+    batch = None if x_init.ndim == 1 else x_init.shape[0]
+    plant = _plant_params(plant_params, p, batch)
+    w = _as_wind(w, batch)
+    wind = _time_function("w", w, (3,))
     s0 = np.concatenate([x_init, np.zeros(x_init.shape[:-1] + (6,))], axis=-1)
-    S = _integrate(lambda wind: pid_closed_loop(p, gains, ref=r, actuator=actuator, plant_params=plant_params, w=wind),
-                   s0, tt, w)
+    pid_closed_loop(p, k, ref=r, actuator=actuator, plant_params=plant, w=wind)(tt[0], s0)  # checked once
+    S = _integrate(lambda clock: _pid_loop(p, k, r, False, actuator, plant, wind, clock), s0, tt,
+                   {"w": w, "plant_params": plant})
     X, XI = S[..., :12], S[..., 12:]
-    U_cmd, _ = _pid(X, XI, p, PIDGains() if gains is None else gains, r, False)
+    U_cmd, _ = _pid(X, XI, p, k, r, False)
     U = U_cmd if actuator is None else actuator(U_cmd)
     U_eq = np.broadcast_to(hover_input(p), U.shape).copy()
     return ClosedLoopResponse(tt, X, U, U_cmd, U_eq, _wind_samples(w, tt, X.shape[1:-1]), xe, p,
@@ -1520,9 +1755,20 @@ class ClosedLoopNorms(NamedTuple):
     spectral_abscissa: float
 
 
-def _sigma_max(A: np.ndarray, B: np.ndarray, C: np.ndarray, D: np.ndarray, w: float) -> float:
-    G = C @ np.linalg.solve(1j * w * np.eye(A.shape[0]) - A, B) + D
-    return float(np.linalg.svd(G, compute_uv=False)[0])
+def _sigma_max(A: np.ndarray, B: np.ndarray, C: np.ndarray, D: np.ndarray, w: object) -> np.ndarray:
+    """Largest singular value of ``C (j w I - A)^{-1} B + D`` at each frequency of ``w`` (shape of w)."""
+    ws = np.atleast_1d(np.asarray(w, dtype=float))
+    M = 1j * ws[:, None, None] * np.eye(A.shape[0]) - A
+    G = C @ np.linalg.solve(M, np.broadcast_to(B, (ws.size,) + B.shape)) + D
+    return np.linalg.svd(G, compute_uv=False)[:, 0].reshape(np.shape(w))
+
+
+def _peak(A: np.ndarray, B: np.ndarray, C: np.ndarray, D: np.ndarray, ws: object) -> tuple[float, float]:
+    """The largest sigma_max over the frequencies ws, and a frequency where it is attained."""
+    ws = np.asarray(ws, dtype=float)
+    sig = _sigma_max(A, B, C, D, ws)
+    k = int(np.argmax(sig))
+    return float(sig[k]), float(ws[k])
 
 
 def _hinf_norm(A: np.ndarray, B: np.ndarray, C: np.ndarray, D: np.ndarray, rtol: float = 1e-8) -> tuple[float, float]:
@@ -1530,12 +1776,12 @@ def _hinf_norm(A: np.ndarray, B: np.ndarray, C: np.ndarray, D: np.ndarray, rtol:
 
     gamma > ||G||_inf iff the Hamiltonian H(gamma) has no eigenvalue on the imaginary axis;
     each iteration evaluates sigma_max at the midpoints of the imaginary eigenvalues found,
-    which raises the lower bound (quadratic convergence).
+    which raises the lower bound (quadratic convergence). The frequencies of one round are
+    evaluated together (one batched solve).
     """
-    n = A.shape[0]
     ev = np.linalg.eigvals(A)
-    cands = [0.0] + [abs(e.imag) for e in ev] + [abs(e) for e in ev]
-    lb, w_pk = max((_sigma_max(A, B, C, D, w), w) for w in cands)
+    cands = np.concatenate([[0.0], np.abs(ev.imag), np.abs(ev)])
+    lb, w_pk = _peak(A, B, C, D, cands)
     sD = float(np.linalg.svd(D, compute_uv=False)[0]) if D.size else 0.0
     lb = max(lb, sD)
     for _ in range(100):
@@ -1551,7 +1797,7 @@ def _hinf_norm(A: np.ndarray, B: np.ndarray, C: np.ndarray, D: np.ndarray, rtol:
         if imag.size == 0:
             return float((1.0 + rtol) * lb), float(w_pk)
         mids = np.concatenate([[imag[0]], 0.5 * (imag[:-1] + imag[1:])]) if imag.size > 1 else imag
-        new_lb, new_w = max((_sigma_max(A, B, C, D, w), w) for w in mids)
+        new_lb, new_w = _peak(A, B, C, D, mids)
         if new_lb <= lb * (1.0 + 1e-12):  # no progress: the imaginary eigenvalues are a numerical artefact
             return float((1.0 + rtol) * lb), float(w_pk)
         lb, w_pk = new_lb, new_w

@@ -16,8 +16,9 @@ of :mod:`helpers.models`:
 * :class:`ScheduledGain` -- a :class:`helpers.models.GainSchedule` (``gain(t, x)``)
   that plays back the scheduler's modes along a time grid.
 * :class:`MassProfile` -- a piecewise-constant mass ``m(t)`` (payload drops), with the
-  plant, the feed-forward and a wind that carries its jump times as breakpoints for
-  :func:`helpers.models.simulate_state_feedback`.
+  plant, the feed-forward (per batch member: measured or not) and a wind, each carrying
+  the jump times as breakpoints, so that :func:`helpers.models.simulate_state_feedback`
+  integrates the drops exactly.
 
 Why the scaling: the quadcopter's robust LMIs are badly conditioned in physical
 units (positions weighted by 10, a yaw torque tolerance of 0.05 N·m, eigenvalues
@@ -48,6 +49,7 @@ import numpy as np
 from ._quadcopter import (
     PerformanceChannels,
     QuadParams,
+    _StackedWind,
     hover_input,
     linearize_hover,
     performance_channels,
@@ -430,6 +432,8 @@ class ScheduledGain:
         Mode at each sample.
     """
 
+    _piecewise_constant = True  # read by the simulation: the gain is constant between breakpoints, x is unused
+
     def __init__(self, gains: object, t: object, modes: object) -> None:
         G = as_finite_array("gains", gains)
         if G.ndim not in (3, 4) or G.shape[-2:] != (4, 12):
@@ -448,6 +452,12 @@ class ScheduledGain:
         k = np.flatnonzero(np.diff(self.modes)) + 1
         return tuple(float(v) for v in self.t[k])
 
+    @property
+    def breakpoints(self) -> tuple[float, ...]:
+        """The :attr:`switch_times`, under the name :func:`helpers.models.simulate_state_feedback` reads:
+        the integration restarts there, so a switch is integrated exactly."""
+        return self.switch_times
+
     def mode(self, t: float) -> int:
         """Mode at time t (that of the last sample at or before t; the first one before t[0])."""
         k = int(np.searchsorted(self.t, float(t), side="right")) - 1
@@ -463,16 +473,41 @@ class ScheduledGain:
 # ---------------------------------------------------------------------------
 
 class _ProfileWind:
-    """A wind force with the profile's jump times added to its breakpoints."""
+    """A wind force with the profile's jump times added to its breakpoints.
+
+    A batch of winds is evaluated by the simulation's own stacked wind (one call for all
+    members when they are gust scenarios, as :func:`helpers.models.simulate_state_feedback`
+    does with a list).
+    """
 
     def __init__(self, winds: list, breakpoints: tuple[float, ...], batch: bool) -> None:
         self.winds = winds
         self.batch = batch
         self.breakpoints = breakpoints
+        stacked = _StackedWind(winds)
+        self._stacked = stacked if batch else None
+        # constant between breakpoints if every wind is (gust scenarios and None are)
+        self._piecewise_constant = stacked._piecewise_constant
 
     def __call__(self, t: float) -> np.ndarray:
-        forces = [np.zeros(3) if w is None else np.asarray(w(t), dtype=float) for w in self.winds]
-        return np.stack(forces) if self.batch else forces[0]
+        if self._stacked is not None:
+            return self._stacked(t)
+        w = self.winds[0]
+        return np.zeros(np.shape(t) + (3,)) if w is None else np.asarray(w(t), dtype=float)
+
+
+class _PiecewiseConstant:
+    """``t -> values[i]`` on the i-th interval between ``breakpoints`` (right-continuous), with those breakpoints."""
+
+    _piecewise_constant = True  # read by the simulations: evaluated once between two breakpoints
+
+    def __init__(self, values: list, breakpoints: tuple[float, ...]) -> None:
+        self.values = values
+        self.breakpoints = tuple(breakpoints)
+        self._d = np.asarray(self.breakpoints, dtype=float)
+
+    def __call__(self, t: float) -> Any:
+        return self.values[int(np.searchsorted(self._d, t, side="right"))]
 
 
 @dataclass(frozen=True)
@@ -516,18 +551,41 @@ class MassProfile:
         return self.drops
 
     def plant(self, params: QuadParams) -> Callable[[float], QuadParams]:
-        """The plant along the profile: a callable ``t -> QuadParams`` (objects built once)."""
-        p = _check_params(params)
-        table = [dataclasses.replace(p, m=m) for m in self.masses]
-        d = np.asarray(self.drops)
-        return lambda t: table[int(np.searchsorted(d, t, side="right"))]
+        """The plant along the profile: a callable ``t -> QuadParams`` (objects built once).
 
-    def feedforward(self, params: QuadParams) -> Callable[[float], np.ndarray]:
-        """Hover input of the current mass, ``t -> (m(t) g, 0, 0, 0)`` (N, N, N, N·m): a measured-mass feed-forward."""
+        It carries the drops as ``breakpoints``, so :func:`helpers.models.simulate_state_feedback`
+        and :func:`helpers.models.simulate_pid` restart the integration there (exact jumps).
+        """
+        p = _check_params(params)
+        return _PiecewiseConstant([dataclasses.replace(p, m=m) for m in self.masses], self.drops)
+
+    def feedforward(self, params: QuadParams, measured: object = None) -> Callable[[float], np.ndarray]:
+        """Hover input of the current mass, ``t -> (m(t) g, 0, 0, 0)`` (N, N, N, N·m): a measured-mass feed-forward.
+
+        Like :meth:`plant`, it carries the drops as ``breakpoints``.
+
+        Parameters
+        ----------
+        params : QuadParams
+            All parameters but the mass.
+        measured : array_like of bool, shape (m,), optional
+            For a batch of m simulations: which members measure the mass. The others keep
+            the hover input of ``params`` (a mass-blind feed-forward). Default: a single
+            feed-forward that measures it.
+
+        Returns
+        -------
+        callable ``t -> ndarray``, shape (4,), or (m, 4) with ``measured``
+        """
         p = _check_params(params)
         table = [hover_input(dataclasses.replace(p, m=m)) for m in self.masses]
-        d = np.asarray(self.drops)
-        return lambda t: table[int(np.searchsorted(d, t, side="right"))]
+        if measured is not None:
+            mask = np.asarray(measured)
+            if mask.ndim != 1 or mask.dtype != bool:
+                raise DimensionError(f"measured must be a 1-D array of booleans (one per member); got {mask.dtype} "
+                                     f"of shape {mask.shape}")
+            table = [np.where(mask[:, None], u, hover_input(p)) for u in table]
+        return _PiecewiseConstant(table, self.drops)
 
     def wind(self, w: object = None, extra_breakpoints: Sequence[float] = ()) -> _ProfileWind:
         """A wind for :func:`helpers.models.simulate_state_feedback` whose breakpoints include the drops.
@@ -545,11 +603,13 @@ class MassProfile:
 
         Notes
         -----
-        :func:`helpers.models.simulate_state_feedback` evaluates the wind inside each segment
-        between breakpoints, but ``plant_params``, ``u_eq`` and the gain at the raw stage
-        time. The last RK4 stage before a drop therefore already sees the new mass: a local
-        error of order ``h`` at each drop (with a measured-mass feed-forward the hover
-        equilibrium is the same on both sides, and the error is negligible).
+        :func:`helpers.models.simulate_state_feedback` evaluates the wind, ``plant_params``,
+        ``u_eq`` and the gain schedule inside each segment between breakpoints, so with the
+        drops among the breakpoints every stage of a step sees the mass of that step, and a
+        drop is integrated exactly (fourth order; a stage at the drop time seeing the new
+        mass would make it an error of order ``h``). :meth:`plant` and :meth:`feedforward`
+        carry the drops too; this wind is needed when the feed-forward is a function of
+        your own that wraps them.
         """
         batch = isinstance(w, (list, tuple))
         winds = list(w) if batch else [w]

@@ -237,6 +237,13 @@ def test_batches_callables_and_schedules_agree_with_single_runs(rng):
     np.testing.assert_allclose(sw.x[:k1], first.x[:k1], rtol=1e-13, atol=1e-15)
     # the switch falls on a grid point: stages at t = 1 s of the step ending there use the second gain
     assert np.abs(sw.x[k1:] - second.x).max() < 1e-4
+
+    class DeclaredSwitch(Switch):  # the same schedule, telling the simulation where it jumps
+        breakpoints = (1.0,)
+
+    exact = simulate_state_feedback(P, DeclaredSwitch(), t, x0[0])
+    np.testing.assert_allclose(exact.x[: k1 + 1], first.x, rtol=1e-13, atol=1e-15)
+    np.testing.assert_allclose(exact.x[k1:], second.x, rtol=1e-12, atol=1e-14)
     fn = simulate_state_feedback(P, lambda t_, x_: K_LQR, t, x0[0])
     np.testing.assert_allclose(fn.x, simulate_state_feedback(P, K_LQR, t, x0[0]).x, rtol=1e-13, atol=1e-15)
 
@@ -277,6 +284,15 @@ def test_one_wind_per_batch_member():
         np.testing.assert_array_equal(both.member(i).w, s(t))
     with pytest.raises(DimensionError, match="one per batch member"):
         simulate_state_feedback(P, np.stack([K_LQR, K_LQR]), t, w=[s1])
+    # gust scenarios and None are evaluated for the whole batch at once; a plain callable member
+    # takes the general path: both give each member its own wind
+    const = lambda tk: np.array([0.0, 0.1, 0.0])  # noqa: E731
+    for winds in ([s1, None, s2], [s1, const, None]):
+        mixed = simulate_state_feedback(P, np.stack([K_LQR] * 3), t, w=winds)
+        for i, wi in enumerate(winds):
+            alone = simulate_state_feedback(P, K_LQR, t, w=wi)
+            np.testing.assert_allclose(mixed.member(i).x, alone.x, rtol=1e-12, atol=1e-15)
+            np.testing.assert_array_equal(mixed.member(i).w, alone.w)
 
 
 def test_time_varying_mass_and_scheduled_feed_forward():
@@ -290,6 +306,76 @@ def test_time_varying_mass_and_scheduled_feed_forward():
     r2 = simulate_state_feedback(P, np.zeros((4, 12)), t, plant_params=mass, u_eq=lambda tk: hover_input(mass(tk)))
     assert np.abs(r2.x).max() < 1e-12
     np.testing.assert_allclose(r2.u_eq[-1], hover_input(heavy))
+
+
+HEAVY = dataclasses.replace(P, m=1.0)
+
+
+class _Jump:
+    """``before`` for t < 1 s and ``after`` from 1 s on (right-continuous), declaring the jump as a breakpoint."""
+
+    breakpoints = (1.0,)
+
+    def __init__(self, before, after):
+        self.before, self.after = before, after
+
+    def __call__(self, t):
+        return self.before if t < 1.0 else self.after
+
+    def gain(self, t, x):  # as a GainSchedule
+        return self(t)
+
+
+_JUMPS = {  # which input jumps at t = 1 s: the simulate_state_feedback keyword, and the two constant values
+    "mass": ("plant_params", P, HEAVY),
+    "feed-forward": ("u_eq", hover_input(P), hover_input(P) + np.array([0.5, 0.02, -0.02, 0.001])),
+    "gain": ("K", K_LQR, 0.7 * K_LQR),
+}
+
+
+def _run(kind, t, x0, value):
+    key, _, _ = _JUMPS[kind]
+    kwargs = {"K": K_LQR, key: value}
+    return simulate_state_feedback(P, kwargs.pop("K"), t, x0, **kwargs)
+
+
+@pytest.mark.parametrize("kind", list(_JUMPS), ids=list(_JUMPS))
+def test_a_jump_on_the_grid_keeps_the_fourth_order(kind):
+    # Reference: the same closed loop in two pieces, each with a constant input (no jump inside), on a
+    # grid 16 times finer. With the jump declared as a breakpoint every Runge-Kutta stage of a step sees
+    # the value of that step, and the error at t = 2 s falls like h^4 (a stage at t = 1 s seeing the new
+    # value would make it O(h): slope 1).
+    _, before, after = _JUMPS[kind]
+    x0 = np.array(PID_INITIAL_STATE)
+    fine = np.linspace(0.0, 1.0, 1601)
+    x1 = _run(kind, fine, x0, before).x[-1]
+    ref = _run(kind, fine + 1.0, x1, after).x[-1]
+    hs = np.array([0.04, 0.02, 0.01])
+    errs = [np.abs(_run(kind, np.linspace(0.0, 2.0, round(2.0 / h) + 1), x0, _Jump(before, after)).x[-1] - ref).max()
+            for h in hs]
+    order = np.polyfit(np.log(hs), np.log(errs), 1)[0]
+    assert 3.6 < order < 4.4, (order, errs)
+
+
+def test_one_plant_per_batch_member():
+    t = gust_scenario("scenario1").time_grid(0.02)
+    plants = [P, HEAVY, _Jump(P, HEAVY)]
+    x0 = np.stack([PID_INITIAL_STATE, hover_state(), 0.5 * PID_INITIAL_STATE])
+    s1 = gust_scenario("scenario1")
+    both = simulate_state_feedback(P, np.stack([K_LQR, 0.8 * K_LQR, K_LQR]), t, x0, w=s1, plant_params=plants)
+    pid = simulate_pid(P, t, x0, w=s1, plant_params=plants)
+    for i, (q, Ki) in enumerate(zip(plants, (K_LQR, 0.8 * K_LQR, K_LQR))):
+        alone = simulate_state_feedback(P, Ki, t, x0[i], w=s1, plant_params=q)
+        np.testing.assert_allclose(both.member(i).x, alone.x, rtol=1e-12, atol=1e-14)
+        alone_pid = simulate_pid(P, t, x0[i], w=s1, plant_params=q)
+        np.testing.assert_allclose(pid.member(i).x, alone_pid.x, rtol=1e-12, atol=1e-14)
+        np.testing.assert_allclose(pid.member(i).controller_state, alone_pid.controller_state, rtol=1e-12, atol=1e-14)
+    # the heavy plant sinks under the 0.8 kg feed-forward; the others only start from their own states
+    assert both.member(1).x[-1, 4] < -0.05
+    with pytest.raises(DimensionError, match="one per batch member"):
+        simulate_state_feedback(P, np.stack([K_LQR, K_LQR]), t, plant_params=plants)
+    with pytest.raises(TypeError, match=r"plant_params\[1\] must be a QuadParams"):
+        simulate_pid(P, t, x0, plant_params=[P, "heavy", P])
 
 
 def test_rotor_limits_keep_the_applied_input_feasible():
@@ -312,8 +398,10 @@ def test_rotor_limits_keep_the_applied_input_feasible():
         (dict(omega_max=-1.0), ValueError, "omega_max must be positive"),
         (dict(w=gust_scenario("scenario1"), t=np.linspace(0, 10, 7)), ValueError, "breakpoints must lie on the time grid"),
         (dict(plant_params="heavy"), TypeError, "plant_params must be a QuadParams"),
+        (dict(plant_params=_Jump(P, HEAVY), t=np.linspace(0, 10, 7)), ValueError,
+         "plant_params.breakpoints must lie on the time grid"),
     ],
-    ids=["K", "x0", "x_eq", "omega_max", "breakpoints", "plant_params"],
+    ids=["K", "x0", "x_eq", "omega_max", "breakpoints", "plant_params", "plant-breakpoints"],
 )
 def test_simulation_rejects_bad_arguments(kwargs, exc, match):
     args = dict(K=K_LQR, t=np.linspace(0, 10, 101))
@@ -339,6 +427,31 @@ def test_pid_holds_hover_and_is_the_closed_loop_it_claims(rng):
     s = np.concatenate([hover_state(), np.zeros(6)]) + 0.1 * rng.normal(size=18)
     u, e = pid_law(s[:12], s[12:], P)
     np.testing.assert_allclose(f(0.0, s), np.concatenate([quadcopter(0.0, s[:12], u, P), e]), rtol=1e-14)
+
+
+@pytest.mark.parametrize("literal", [False, True], ids=["with-1/g", "literal"])
+def test_pid_law_is_the_cascade_of_its_docstring(rng, literal):
+    # the law written out one scalar at a time, as in pid_law's docstring, for a batch of random states
+    k = PIDGains(kp_pos=1.5, ki_pos=0.2, kd_pos=3.0, kp_z=30.0, ki_z=10.0, kd_z=8.0, kp_att=12.0, ki_att=0.4, kd_att=1.2)
+    ref = (0.3, -0.2, 1.0, 0.4)
+    x, xi = 0.3 * rng.normal(size=(5, 12)), rng.normal(size=(5, 6))
+    u, e = pid_law(x, xi, P, k, ref, literal=literal)
+    scale = 1.0 if literal else 1.0 / P.g
+    for i in range(5):
+        s, z = x[i], xi[i]
+        ex, ey, ez = ref[0] - s[0], ref[1] - s[2], ref[2] - s[4]
+        ux = k.kp_pos * ex + k.ki_pos * z[0] - k.kd_pos * s[1]
+        uy = k.kp_pos * ey + k.ki_pos * z[1] - k.kd_pos * s[3]
+        phi_d = scale * (ux * np.sin(s[10]) - uy * np.cos(s[10]))
+        theta_d = scale * (ux * np.cos(s[10]) + uy * np.sin(s[10]))
+        e_att = (phi_d - s[6], theta_d - s[8], ref[3] - s[10])
+        u1 = (P.m * P.g + k.kp_z * ez + k.ki_z * z[2] - k.kd_z * s[5]) / (np.cos(s[6]) * np.cos(s[8]))
+        u_att = [k.kp_att * e_att[j] + k.ki_att * z[3 + j] - k.kd_att * s[7 + 2 * j] for j in range(3)]
+        np.testing.assert_allclose(u[i], [u1, *u_att], rtol=1e-13, atol=1e-13)
+        np.testing.assert_allclose(e[i], [ex, ey, ez, *e_att], rtol=1e-13, atol=1e-13)
+        u_one, e_one = pid_law(s, z, P, k, ref, literal=literal)
+        np.testing.assert_array_equal(u_one, u[i])
+        np.testing.assert_array_equal(e_one, e[i])
 
 
 def test_pid_is_locally_stable_and_unstable_without_the_factor_one_over_g():

@@ -234,6 +234,7 @@ def test_scheduled_gain_plays_back_modes_right_continuously():
     sg = ScheduledGain(G, t, modes)
     assert isinstance(sg, GainSchedule)
     assert sg.switch_times == pytest.approx((0.3, 0.7))
+    assert sg.breakpoints == sg.switch_times  # read by simulate_state_feedback: the integration restarts there
     assert np.array_equal(sg.gain(0.29, None), G[0]) and np.array_equal(sg.gain(t[3], None), G[1])
     assert np.array_equal(sg.gain(2.0, None), G[2]) and np.array_equal(sg.gain(-1.0, None), G[0])
     with pytest.raises(SchedulingError, match="modes must lie in"):
@@ -246,8 +247,10 @@ def test_mass_profile_values_and_validation():
     prof = MassProfile((1.0, 0.8), (2.0,))
     assert prof(1.999) == 1.0 and prof(2.0) == 0.8
     np.testing.assert_array_equal(prof(np.array([0.0, 3.0])), [1.0, 0.8])
-    assert prof.plant(P)(2.5).m == 0.8
+    assert prof.plant(P)(2.5).m == 0.8 and prof.plant(P)(1.999).m == 1.0
     np.testing.assert_allclose(prof.feedforward(P)(0.0), hover_input(dataclasses.replace(P, m=1.0)))
+    np.testing.assert_allclose(prof.feedforward(P)(2.0), hover_input(dataclasses.replace(P, m=0.8)))
+    assert prof.plant(P).breakpoints == prof.feedforward(P).breakpoints == prof.drops
     s1 = gust_scenario("scenario1")
     w = prof.wind(s1, extra_breakpoints=(5.0,))
     assert w.breakpoints == (2.0, 5.0, 8.0, 9.0)
@@ -277,3 +280,43 @@ def test_feedforward_keeps_hover_and_fixed_thrust_leaves_the_dc_offset():
     assert r.x[-1, 1, 4] == pytest.approx(z_ss, rel=1e-3)
     before = r.t < 5.0
     assert r.x[before, 1, 4][-1] == pytest.approx((1.0 - 0.8) * P.g / K[0, 4], rel=1e-3)
+
+
+def test_the_drops_are_exact_without_the_profile_wind():
+    # The plant and the feed-forward carry the drops as breakpoints, so a flight without
+    # MassProfile.wind restarts at the drops too; each piece then equals a constant-mass flight.
+    K = _lqr(0.8)
+    t = np.linspace(0.0, 4.0, 401)
+    prof = MassProfile((1.0, 0.7), (2.0,))
+    x0 = np.zeros(12)
+    x0[[0, 4, 8]] = 0.2, -0.1, 0.05
+    kw = dict(plant_params=prof.plant(P), u_eq=prof.feedforward(P))
+    bare = simulate_state_feedback(P, K, t, x0, **kw)
+    k2 = int(np.flatnonzero(np.isclose(t, 2.0))[0])
+    heavy, light = dataclasses.replace(P, m=1.0), dataclasses.replace(P, m=0.7)
+    first = simulate_state_feedback(P, K, t[: k2 + 1], x0, plant_params=heavy, u_eq=hover_input(heavy))
+    second = simulate_state_feedback(P, K, t[k2:], first.x[-1], plant_params=light, u_eq=hover_input(light))
+    np.testing.assert_allclose(bare.x[: k2 + 1], first.x, rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(bare.x[k2:], second.x, rtol=1e-12, atol=1e-14)
+    np.testing.assert_allclose(simulate_state_feedback(P, K, t, x0, w=prof.wind(None), **kw).x, bare.x,
+                               rtol=1e-12, atol=1e-15)
+    # the inputs along t: evaluated once per piece for these piecewise-constant inputs, sample by sample
+    # for a plain function of t; the same numbers (the sample at the drop has the new mass)
+    ff = prof.feedforward(P)
+    plain = simulate_state_feedback(P, K, t, x0, plant_params=prof.plant(P), u_eq=lambda tk: ff(tk))
+    np.testing.assert_array_equal(bare.u_eq, plain.u_eq)
+    np.testing.assert_allclose(bare.u, plain.u, rtol=1e-12, atol=1e-12)
+    assert bare.u_eq[k2, 0] == pytest.approx(0.7 * P.g) and bare.u_eq[k2 - 1, 0] == pytest.approx(1.0 * P.g)
+
+
+def test_feedforward_per_member():
+    prof = MassProfile((1.0, 0.7), (2.0,))
+    ff = prof.feedforward(P, measured=np.array([True, False, True]))
+    for tk, m in ((0.0, 1.0), (2.0, 0.7)):
+        u = ff(tk)
+        assert u.shape == (3, 4)
+        np.testing.assert_allclose(u[[0, 2]], np.tile(hover_input(dataclasses.replace(P, m=m)), (2, 1)))
+        np.testing.assert_allclose(u[1], hover_input(P))  # mass-blind: the model's own hover thrust
+    assert ff.breakpoints == (2.0,)
+    with pytest.raises(DimensionError, match="measured must be a 1-D array of booleans"):
+        prof.feedforward(P, measured=[1, 0])

@@ -9,8 +9,19 @@ PIP    := $(BIN)/python -m pip --disable-pip-version-check
 # Figures in the book come from the inline backend; tests draw off-screen.
 BOOK_ENV := MPLBACKEND=module://matplotlib_inline.backend_inline PYDEVD_DISABLE_FILE_VALIDATION=1
 TEST_ENV := MPLBACKEND=Agg PYDEVD_DISABLE_FILE_VALIDATION=1
+# Notebooks run at once (kernels in parallel); the machine has 2 cores.
+JOBS ?= 2
 
-.PHONY: all book test test-unit test-notebooks test-browser lab clean venv
+# The book is built from executed copies of the notebooks (book/notebooks -> _build/executed).
+# A copy is remade when it is missing or older than its notebook, helpers/ or the environment;
+# `make test-notebooks` writes them as a side effect of nbval, so `make test` runs each notebook once.
+NOTEBOOKS    := $(sort $(wildcard notebooks/[0-9][0-9]-*.ipynb))
+EXECUTED_DIR := book/_build/executed
+EXECUTED     := $(NOTEBOOKS:notebooks/%=$(EXECUTED_DIR)/%)
+RUNNER       := book/_ext/executed_notebooks.py
+HELPERS      := $(wildcard helpers/*.py)
+
+.PHONY: all book executed test test-unit test-notebooks test-browser bench lab clean venv
 
 all: test
 
@@ -24,9 +35,10 @@ $(STAMP): environment.txt pyproject.toml
 	$(PIP) install --quiet --no-deps --no-build-isolation -e .
 	touch $@
 
-# Executes every notebook (--all: also the unchanged ones) and renders the HTML book.
+# Executes the notebooks that changed (all of them on a fresh clone), then renders the HTML book.
 book: $(STAMP)
-	$(BOOK_ENV) $(BIN)/jupyter-book build --all --warningiserror --keep-going book
+	$(MAKE) --no-print-directory -j$(JOBS) executed
+	$(BIN)/jupyter-book build --all --warningiserror --keep-going book
 	@echo
 	@echo "The book is at file://$(CURDIR)/book/_build/html/index.html"
 
@@ -35,14 +47,26 @@ test: test-unit test-notebooks
 	$(MAKE) --no-print-directory book
 	$(MAKE) --no-print-directory test-browser
 
-test-unit: $(STAMP)
-	$(TEST_ENV) $(BIN)/python -m pytest -m "not browser" --doctest-modules tests helpers
+executed: $(EXECUTED)
 
+$(EXECUTED_DIR)/%.ipynb: notebooks/%.ipynb $(HELPERS) $(RUNNER) $(STAMP)
+	@$(BOOK_ENV) $(BIN)/python $(RUNNER) $< $@
+
+test-unit: $(STAMP)
+	$(TEST_ENV) $(BIN)/python -m pytest -m "not browser" --doctest-modules -n $(JOBS) tests helpers
+
+# nbval runs every cell (a cell that raises fails); the plugin keeps the outputs for the book.
 test-notebooks: $(STAMP)
-	$(TEST_ENV) $(BIN)/python -m pytest --nbval-lax -n 2 --dist loadfile notebooks
+	$(BOOK_ENV) CN_EXECUTED_DIR=$(EXECUTED_DIR) PYTHONPATH=book/_ext \
+	  $(BIN)/python -m pytest -p executed_notebooks --nbval-lax -n $(JOBS) --dist loadfile notebooks
 
 test-browser: $(STAMP)
 	$(BIN)/python -m pytest -m browser tests
+
+# Benchmarks (not part of `make test`: timings are noisy). One table; BENCH_ARGS=--quick
+# for a short run, --no-clone to skip the fresh-clone timings of make test/book/set-up.
+bench: $(STAMP)
+	$(BIN)/python bench/run.py $(BENCH_ARGS)
 
 lab: $(STAMP)
 	$(BIN)/jupyter lab --notebook-dir=notebooks

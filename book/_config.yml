@@ -8,27 +8,26 @@ author: Control Notebooks authors
 copyright: "2026"
 logo: ""
 
-# The notebooks live in ../notebooks (outside this source dir), so that `make lab`
-# and nbval see them at the top of the repository. Sphinx only accepts documents
-# inside its source dir (a `file: ../notebooks/...` entry in _toc.yml fails with
-# "toctree contains reference to nonexisting document"), so book/notebooks is a
-# committed relative symlink to ../notebooks; Sphinx walks it (followlinks=True)
-# and the pages come out as _build/html/notebooks/<name>.html.
+# The notebooks live in ../notebooks (outside this source dir), committed without
+# outputs, so that `make lab` and nbval see them at the top of the repository. The
+# book shows EXECUTED copies of them: book/notebooks is a committed relative symlink
+# to _build/executed/, which `make book` fills (book/_ext/executed_notebooks.py runs
+# each notebook whose copy is missing or older than the notebook, helpers/ or the
+# environment; `make test` has nbval write the copies as it runs every cell, so each
+# notebook runs once). Sphinx walks the symlink (followlinks=True) and the pages come
+# out as _build/html/notebooks/<name>.html. (Sphinx only accepts documents inside its
+# source dir: a `file: ../notebooks/...` entry in _toc.yml fails.) Build the book
+# with `make book`: a bare `jupyter-book build book` finds no executed notebooks.
 # Only the files listed in _toc.yml are built (no stray drafts, no
 # "document isn't included in any toctree" warnings).
 only_build_toc_files: true
 exclude_patterns: [_build, Thumbs.db, .DS_Store, "**.ipynb_checkpoints", "**/__pycache__"]
 
 execute:
-  # Every notebook Sphinx reads is executed, its stored outputs ignored. Sphinx
-  # re-reads only new/changed pages, so `jupyter-book build --all` (or an empty
-  # _build/) is what re-runs ALL notebooks, e.g. after a change in helpers/.
-  execute_notebooks: force
-  timeout: 300               # seconds per cell
-  allow_errors: false        # a cell that raises stops the notebook ...
-  raise_on_error: true       # ... and fails the build (not just a warning)
-  show_tb: true              # print the traceback in the build log
-  run_in_temp: false         # cwd = the notebook's own directory
+  # Not here: the notebooks are executed before Sphinx starts (see above), and a cell
+  # that raises stops `make book` / `make test` with its traceback, so a page never
+  # shows an error. Sphinx renders the stored outputs.
+  execute_notebooks: "off"
   stderr_output: show
 
 parse:

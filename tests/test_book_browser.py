@@ -67,7 +67,7 @@ ROOT = Path(__file__).resolve().parents[1]
 BOOK = Path(os.environ.get("CN_BOOK", ROOT / "book")).resolve()
 HTML = BOOK / "_build" / "html"
 SHOTS = BOOK / "_build" / "screenshots"
-NOTEBOOKS = BOOK / "notebooks"  # book/notebooks is a symlink to the repository's notebooks/
+NOTEBOOKS = ROOT / "notebooks"  # the sources (book/notebooks holds their executed copies)
 MATHJAX = "_static/mathjax/tex-chtml.js"
 REQUIRE = os.environ.get("CN_REQUIRE_BROWSER") == "1"
 HOST = "127.0.0.1"

@@ -140,8 +140,9 @@ def _check_x0(x0: object) -> np.ndarray:
 
 
 def _call(f: RHS, t: float, x: np.ndarray, k: int) -> np.ndarray:
-    dx = f(t, x)
-    dx = np.asarray(dx)
+    dx = np.asarray(f(t, x))
+    if dx.dtype.kind in "biu":  # integer slopes: the in-place arithmetic of a step needs floats
+        dx = dx.astype(float)
     if dx.shape != x.shape:
         raise DimensionError(
             f"f(t, x) must return an array with the shape of x {x.shape}; got {dx.shape} at step {k} (t = {t:g})"
@@ -210,28 +211,43 @@ def explicit_rk(f: RHS, x0: object, t: object, method: str | ButcherTableau = "r
     x = _check_x0(x0)
     X = np.empty((tt.size,) + x.shape, dtype=x.dtype)
     X[0] = x
-    # Precompute the non-zero couplings of each stage once: the inner loop then
-    # does only the array work the method needs (RK4: 3 axpy for the stages,
-    # one weighted sum for the update).
+    # Precompute the non-zero couplings of each stage once, and group the update
+    # weights by value (RK4: b = (1/6, 1/3, 1/3, 1/6) -> (k1 + k4) h/6 + (k2 + k3) h/3),
+    # so the loop does only the array work the method needs: for RK4, two
+    # operations per stage and six for the update, on fresh temporaries updated in
+    # place (a stage's input may be kept by f, so it is never overwritten).
     A, b, c, s = tab.A, tab.b, tab.c, tab.stages
     couplings = [[(j, A[i, j]) for j in range(i) if A[i, j] != 0.0] for i in range(s)]
-    weights = [(i, b[i]) for i in range(s) if b[i] != 0.0]
+    groups: dict[float, list[int]] = {}
+    for i in range(s):
+        if b[i] != 0.0:
+            groups.setdefault(float(b[i]), []).append(i)
+    weights = list(groups.items())
     k_stage: list[np.ndarray | None] = [None] * s
     for n in range(tt.size - 1):
         tn, h = tt[n], tt[n + 1] - tt[n]
         for i in range(s):
             if couplings[i]:
-                xi = x + (h * couplings[i][0][1]) * k_stage[couplings[i][0][0]]
+                xi = k_stage[couplings[i][0][0]] * (h * couplings[i][0][1])
                 for j, a in couplings[i][1:]:
                     xi += (h * a) * k_stage[j]
+                xi += x
             else:
                 xi = x
             k_stage[i] = _call(f, tn + c[i] * h, xi, n)
-        i0, w0 = weights[0]
-        x = x + (h * w0) * k_stage[i0]
-        for i, w in weights[1:]:
-            x += (h * w) * k_stage[i]
-        if not np.isfinite(x).all():
+        step = None
+        for w, idx in weights:
+            term = k_stage[idx[0]] + k_stage[idx[1]] if len(idx) > 1 else k_stage[idx[0]] * 1.0
+            for i in idx[2:]:
+                term += k_stage[i]
+            term *= h * w
+            if step is None:
+                step = term
+            else:
+                step += term
+        x = x + step  # not in place: the state may be complex while f returns reals
+        # One reduction instead of isfinite().all(); a sum that overflows is checked in full.
+        if not np.isfinite(x.sum()) and not np.isfinite(x).all():
             raise _nonfinite(tab.name, n + 1, tt, x)
         X[n + 1] = x
     return X

@@ -21,7 +21,7 @@ EXECUTED     := $(NOTEBOOKS:notebooks/%=$(EXECUTED_DIR)/%)
 RUNNER       := book/_ext/executed_notebooks.py
 HELPERS      := $(wildcard helpers/*.py)
 
-.PHONY: all book executed test test-unit test-notebooks test-browser bench lab clean venv
+.PHONY: all book executed test test-unit test-notebooks test-browser book-and-browser bench lab clean venv
 
 all: test
 
@@ -42,8 +42,13 @@ book: $(STAMP)
 	@echo
 	@echo "The book is at file://$(CURDIR)/book/_build/html/index.html"
 
-# Unit tests, every notebook under nbval, then the built book in headless Chromium.
-test: test-unit test-notebooks
+# Every notebook under nbval (two at a time; the book re-uses these runs), then, side by side
+# on the two cores, the unit tests and [render the book, open every page in headless Chromium].
+# Each part's output is printed in one piece when it ends (--output-sync).
+test: test-notebooks
+	$(MAKE) --no-print-directory -j2 --output-sync=target test-unit book-and-browser
+
+book-and-browser: $(STAMP)
 	$(MAKE) --no-print-directory book
 	$(MAKE) --no-print-directory test-browser
 
@@ -56,12 +61,14 @@ test-unit: $(STAMP)
 	$(TEST_ENV) $(BIN)/python -m pytest -m "not browser" --doctest-modules -n $(JOBS) tests helpers
 
 # nbval runs every cell (a cell that raises fails); the plugin keeps the outputs for the book.
+# Last chapter first: the later notebooks are the longer ones, so the two workers end together.
 test-notebooks: $(STAMP)
 	$(BOOK_ENV) CN_EXECUTED_DIR=$(EXECUTED_DIR) PYTHONPATH=book/_ext \
-	  $(BIN)/python -m pytest -p executed_notebooks --nbval-lax -n $(JOBS) --dist loadfile notebooks
+	  $(BIN)/python -m pytest -p executed_notebooks --nbval-lax -n $(JOBS) --dist loadfile \
+	  $(shell printf '%s\n' $(NOTEBOOKS) | sort -r)
 
 test-browser: $(STAMP)
-	$(BIN)/python -m pytest -m browser tests
+	$(BIN)/python -m pytest -p no:cacheprovider -m browser tests
 
 # Benchmarks (not part of `make test`: timings are noisy). One table; BENCH_ARGS=--quick
 # for a short run, --no-clone to skip the fresh-clone timings of make test/book/set-up.

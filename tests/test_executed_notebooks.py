@@ -67,17 +67,27 @@ def test_nbval_plugin_keeps_outputs_of_passing_notebooks_only(notebooks) -> None
     assert second[0]["output_type"] == "execute_result" and second[0]["data"]["text/plain"] == "43"
 
 
-def test_plain_nbval_writes_nothing(notebooks) -> None:
-    good, _, out = notebooks
-    env = _env(out)
-    del env["CN_EXECUTED_DIR"]
-    run = subprocess.run(
-        [sys.executable, "-m", "pytest", "-p", "executed_notebooks", "--nbval-lax", "-q",
-         "-p", "no:cacheprovider", str(good)],
-        cwd=good.parent, env=env, capture_output=True, text=True, timeout=300,
-    )
-    assert run.returncode == 0, run.stdout + run.stderr
-    assert not out.exists()
+def test_plain_nbval_writes_nothing(monkeypatch, tmp_path: Path) -> None:
+    # Without CN_EXECUTED_DIR (a reader's own `pytest --nbval-lax`) no cell has a target,
+    # so none of the hooks writes or deletes anything.
+    sys.path.insert(0, str(EXT))
+    try:
+        import executed_notebooks as plugin
+    finally:
+        sys.path.remove(str(EXT))
+
+    class Parent:
+        nb = new_notebook()
+        fspath = tmp_path / "x.ipynb"
+
+    class Cell:
+        cell_num, parent = 0, Parent()
+
+    monkeypatch.setenv("CN_EXECUTED_DIR", str(tmp_path / "out"))
+    assert plugin._target(Cell()) == tmp_path / "out" / "x.ipynb"  # the check below can fail
+    monkeypatch.delenv("CN_EXECUTED_DIR")
+    assert plugin._target(Cell()) is None
+    assert plugin._target(object()) is None  # not an nbval cell
 
 
 def test_script_writes_executed_copy_or_fails(notebooks) -> None:

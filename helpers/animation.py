@@ -51,7 +51,7 @@ from matplotlib import rc_context
 if TYPE_CHECKING:  # IPython is imported only when to_html runs
     from IPython.display import HTML
 
-__all__ = ["AnimationBudgetError", "AnimationError", "MODES", "frames_for", "to_html"]
+__all__ = ["AnimationBudgetError", "AnimationError", "MODES", "frames_for", "freeze_background", "to_html"]
 
 #: What the player does at the last frame: stop, start again, or play backwards.
 MODES: tuple[str, ...] = ("once", "loop", "reflect")
@@ -172,6 +172,65 @@ def frames_for(t: Any, n: int) -> np.ndarray:
             f"t[{idx[k]}] = {tt[idx[k]]:g}; use fewer frames or a finer grid there"
         )
     return idx.astype(int)
+
+
+def freeze_background(fig: Any, moving: Any = ()) -> np.ndarray:
+    """Draw the still parts of ``fig`` once and keep them as its background image.
+
+    Most of the time of drawing a frame goes into what never moves: axes,
+    ticks, labels, legends, static curves (text is the costliest). This draws
+    the figure once without the ``moving`` artists, puts that picture behind
+    everything as a figure image, and hides every other artist, so that each
+    later draw of the figure (each frame of :func:`to_html`) renders only the
+    image and the moving artists, like blitting on screen. Call it after the
+    figure is complete and before making the animation.
+
+    The layout is frozen too (the figure's layout engine is switched off after
+    one draw), and the frames must be drawn at the figure's own dpi (to_html's
+    ``dpi=None`` or ``fig.dpi``), since the image is placed pixel for pixel. A
+    frame is then the full redraw, pixel for pixel, provided no still artist
+    is drawn *over* a moving one (the moving ones now come on top of all).
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    moving : iterable of matplotlib.artist.Artist
+        The artists the animation updates (lines, texts, patches, ... of
+        ``fig``); they stay visible, everything else of the figure is hidden.
+
+    Returns
+    -------
+    ndarray, shape (height, width, 4)
+        The background picture, RGBA, as drawn.
+
+    Raises
+    ------
+    AnimationError
+        ``fig`` is not a figure, or an artist of ``moving`` is not in it.
+    """
+    from matplotlib.figure import Figure
+
+    if not isinstance(fig, Figure):
+        raise AnimationError(f"fig must be a matplotlib Figure; got {type(fig).__name__}")
+    moving = list(moving)
+    stray = [a for a in moving if getattr(a, "figure", None) is not fig]
+    if stray:
+        raise AnimationError(f"moving holds {len(stray)} artist(s) not in fig, e.g. {stray[0]!r}")
+    for a in moving:
+        a.set_visible(False)
+    fig.canvas.draw()  # lays the figure out with its engine ...
+    fig.set_layout_engine("none")  # ... and keeps that layout from now on
+    fig.canvas.draw()
+    background = np.asarray(fig.canvas.buffer_rgba()).copy()
+    keep = set(map(id, moving))
+    still = [c for ax in fig.axes for c in ax.get_children()] + list(fig.legends) + list(fig.texts)
+    for a in still:
+        if id(a) not in keep:
+            a.set_visible(False)
+    for a in moving:
+        a.set_visible(True)
+    fig.figimage(background, zorder=-1)
+    return background
 
 
 def to_html(

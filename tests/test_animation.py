@@ -21,12 +21,14 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from IPython.display import HTML  # noqa: E402
 from matplotlib.animation import FuncAnimation  # noqa: E402
+from matplotlib.layout_engine import ConstrainedLayoutEngine  # noqa: E402
 
 from helpers.animation import (  # noqa: E402
     MODES,
     AnimationBudgetError,
     AnimationError,
     frames_for,
+    freeze_background,
     to_html,
 )
 from helpers.plotting import style  # noqa: E402
@@ -254,3 +256,64 @@ def test_frames_for_prefix_gives_indices_of_the_whole_grid():
 def test_frames_for_bad_input(t, n, match):
     with pytest.raises(AnimationError, match=match):
         frames_for(t, n)
+
+
+# --- freeze_background ------------------------------------------------------------------
+
+
+def _pixels(fig) -> np.ndarray:
+    fig.canvas.draw()
+    return np.asarray(fig.canvas.buffer_rgba()).copy()
+
+
+def _scene(x_dot: float):
+    """A figure with ticks, labels, a legend, a still curve and one moving marker."""
+    with style():
+        fig, ax = plt.subplots(figsize=(4.0, 3.0), dpi=72)
+        t = np.linspace(0.0, 1.0, 50)
+        ax.plot(t, t**2, label="still curve")
+        ax.set(xlabel="x (m)", ylabel="y (m)", title="a title", xlim=(0, 1), ylim=(0, 1))
+        ax.legend(loc="upper left")
+        (dot,) = ax.plot([x_dot], [0.2], "o", ms=12, color="C3", zorder=5)
+        stamp = fig.text(0.7, 0.02, f"x = {x_dot:.2f}")
+    return fig, dot, stamp
+
+
+def test_frozen_frames_equal_full_redraws_after_the_moving_artists_change():
+    fig, dot, stamp = _scene(0.5)
+    full = _pixels(fig)
+    background = freeze_background(fig, [dot, stamp])
+    assert background.shape == full.shape
+    assert np.array_equal(_pixels(fig), full), "the first frozen frame is not the full drawing"
+    # a later frame: the moving artists change, the picture must be that of a fresh figure
+    dot.set_data([0.8], [0.3])
+    stamp.set_text("x = 0.80")
+    fresh, fresh_dot, fresh_stamp = _scene(0.8)
+    fresh_dot.set_data([0.8], [0.3])
+    assert np.array_equal(_pixels(fig), _pixels(fresh))
+    plt.close(fig)
+    plt.close(fresh)
+
+
+def test_only_the_moving_artists_and_the_background_are_drawn_after_freezing():
+    fig, dot, stamp = _scene(0.5)
+    freeze_background(fig, [dot, stamp])
+    (ax,) = fig.axes
+    visible = [a for a in ax.get_children() if a.get_visible()]
+    assert visible == [dot]
+    assert [t for t in fig.texts if t.get_visible()] == [stamp]
+    assert len(fig.images) == 1
+    # the layout is frozen: the style's constrained layout no longer moves the axes
+    assert not isinstance(fig.get_layout_engine(), ConstrainedLayoutEngine)
+    plt.close(fig)
+
+
+def test_freeze_background_rejects_bad_input():
+    fig, dot, _ = _scene(0.5)
+    other, other_dot, _ = _scene(0.5)
+    with pytest.raises(AnimationError, match="fig must be a matplotlib Figure"):
+        freeze_background(dot, [dot])
+    with pytest.raises(AnimationError, match="not in fig"):
+        freeze_background(fig, [dot, other_dot])
+    plt.close(fig)
+    plt.close(other)

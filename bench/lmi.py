@@ -55,7 +55,7 @@ from helpers import QuadParams, linearize_hover, performance_channels  # noqa: E
 from helpers import lmi  # noqa: E402
 from problems import RNG_SEED, Plant, h2_optimum, hinf_optimum  # noqa: E402
 
-from bench._report import HEADER, markdown  # noqa: E402
+from bench._report import HEADER, fit_exponent, markdown  # noqa: E402
 from bench._report import Row as SummaryRow  # noqa: E402
 
 SEED = RNG_SEED        # random plants: the seed of the test suite
@@ -238,9 +238,8 @@ def _table(rows: list[Row]) -> list[str]:
 
 
 def _fit(ns: list[int], ts: list[float]) -> float | None:
-    if len(ns) < 2:
-        return None
-    return float(np.polyfit(np.log(ns), np.log(ts), 1)[0])
+    """The fitted exponent of time in n, or None with fewer than two sizes."""
+    return fit_exponent(ns, ts) if len(ns) >= 2 else None
 
 
 def run(quick: bool = False, cap: float | None = None,

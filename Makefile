@@ -7,8 +7,10 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 PIP    := $(BIN)/python -m pip --disable-pip-version-check
 # Figures in the book come from the inline backend; tests draw off-screen.
-BOOK_ENV := MPLBACKEND=module://matplotlib_inline.backend_inline PYDEVD_DISABLE_FILE_VALIDATION=1
-TEST_ENV := MPLBACKEND=Agg PYDEVD_DISABLE_FILE_VALIDATION=1
+# CN_STRICT_CLAIMS=1: a false claim of the text fails the run (helpers.claims); `make lab`
+# leaves it unset, so a reader's edit shows a note instead and the notebook goes on.
+BOOK_ENV := MPLBACKEND=module://matplotlib_inline.backend_inline PYDEVD_DISABLE_FILE_VALIDATION=1 CN_STRICT_CLAIMS=1
+TEST_ENV := MPLBACKEND=Agg PYDEVD_DISABLE_FILE_VALIDATION=1 CN_STRICT_CLAIMS=1
 # Notebooks run at once (kernels in parallel); the machine has 2 cores.
 JOBS ?= 2
 

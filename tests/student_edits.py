@@ -20,7 +20,7 @@ For each edit, :func:`run_edit` executes the edited notebook in a fresh kernel
 
 Command line (from the repository root)::
 
-    python tests/student_edits.py notebooks/02-inverted-pendulum.ipynb [tests/edits/02-...]
+    python tests/student_edits.py notebooks/02-inverted-pendulum.ipynb [edits.json]
 """
 
 from __future__ import annotations
@@ -223,7 +223,8 @@ def main(argv: list[str]) -> int:
             + (
                 ""
                 if r.strict_failed is None
-                else f", strict run {'failed on a claim' if r.strict_failed else 'PASSED'}"
+                else ", strict run "
+                + ("failed on a claim" if r.strict_failed else "PASSED")
             )
         )
         if r.interactive_error:

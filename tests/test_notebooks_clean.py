@@ -1,4 +1,4 @@
-"""The committed notebooks are clean sources: no outputs, named NN-slug, listed in the book."""
+"""The committed notebooks are clean sources: no outputs, NN-slug names, in the book."""
 
 import json
 import re
@@ -24,7 +24,8 @@ def test_no_outputs_or_execution_counts(path):
         and (c.get("outputs") or c.get("execution_count") is not None)
     ]
     assert not dirty, (
-        f"{path.name}: code cells {dirty} carry outputs or execution counts; clear them before committing"
+        f"{path.name}: code cells {dirty} carry outputs or execution counts; "
+        "clear them before committing"
     )
 
 

@@ -29,7 +29,9 @@ from scipy.linalg import solve_continuous_are
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from bench._report import HEADER, Row, best_of, fit_exponent, markdown  # noqa: E402
-from helpers import PendulumParams, closed_loop, pendulum, rk4  # noqa: E402
+from helpers import rk4  # noqa: E402
+from helpers.pendulum import PendulumParams, pendulum  # noqa: E402
+from helpers.simulation import closed_loop  # noqa: E402
 
 U_MAX = 1.5  # N·m, the motor's torque limit (chapter 2)
 H = 0.01  # s

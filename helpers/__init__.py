@@ -1,51 +1,64 @@
 """Helpers of the Control Notebooks course book.
 
-A thin package: hand-written integrators (:mod:`helpers.integrators`), LMI
-state-feedback synthesis (:mod:`helpers.lmi`), plant models shared by several
-notebooks (:mod:`helpers.models`), step-response metrics
-(:mod:`helpers.metrics`), Lie derivatives and brackets (:mod:`helpers.lie`),
-phase-plane tools (:mod:`helpers.phase`) and the
-book's plot style (:mod:`helpers.plotting`) and kernel-free animations
-(:mod:`helpers.animation`).
-Everything public is re-exported here: ``from helpers import rk4, style``.
+A thin package, one module per plant and per concern; import a name from the
+module that owns it (``from helpers.quadcopter import linearize_hover``).
 
-:mod:`helpers.lmi` imports cvxpy, which takes about two seconds; it is loaded
-on first use of one of its names, so notebooks without LMIs start quickly.
+==========================  ====================================================
+module                      what it holds
+==========================  ====================================================
+:mod:`helpers.integrators`  hand-written Euler, RK4, explicit Runge–Kutta,
+                            implicit Euler, Richardson error estimates
+:mod:`helpers.simulation`   closed loops of any plant, RK4 restarted at the
+                            breakpoints of discontinuous inputs
+:mod:`helpers.norms`        H-infinity and H2 norms of (A, B, C, D)
+:mod:`helpers.metrics`      step-response metrics, integrals and time above a
+                            limit of a simulated signal
+:mod:`helpers.lmi`          LMI state-feedback synthesis (loads cvxpy)
+:mod:`helpers.scheduling`   the LPV chapter's mass schedule and gains
+:mod:`helpers.pendulum`     the pendulum of chapters 1 and 2
+:mod:`helpers.phantom`      the PHANToM arm of chapters 10 and 11
+:mod:`helpers.quadcopter`   the quadcopter of chapters 12 to 19
+:mod:`helpers.lie`          Lie derivatives and brackets
+:mod:`helpers.phase`        phase-plane tools
+:mod:`helpers.plotting`     the book's plot style
+:mod:`helpers.animation`    kernel-free animations
+==========================  ====================================================
+
+The top level keeps only the names every chapter uses: the integrators
+:func:`euler`, :func:`rk4`, :func:`explicit_rk`, :func:`implicit_euler`, the
+plot :func:`style` and :class:`DimensionError`. Submodules are loaded on first
+use (``helpers.lmi`` imports cvxpy, which takes about two seconds).
 """
 
 from importlib import import_module
 from typing import Any
 
-from . import animation, integrators, lie, metrics, models, phase, plotting
-from ._lmi_names import LMI_NAMES
 from ._validation import DimensionError
-from .animation import *  # noqa: F401,F403
-from .integrators import *  # noqa: F401,F403
-from .lie import *  # noqa: F401,F403
-from .metrics import *  # noqa: F401,F403
-from .models import *  # noqa: F401,F403
-from .phase import *  # noqa: F401,F403
-from .plotting import *  # noqa: F401,F403
+from .integrators import euler, explicit_rk, implicit_euler, rk4
+from .plotting import style
 
-# helpers.lmi's names, resolved on first use (see __getattr__); the list lives in _lmi_names.
-_LAZY = dict.fromkeys(LMI_NAMES, "lmi")
+__all__ = ["euler", "rk4", "explicit_rk", "implicit_euler", "style", "DimensionError"]
 
-__all__ = (
-    ["DimensionError"]
-    + animation.__all__
-    + integrators.__all__
-    + list(_LAZY)
-    + lie.__all__
-    + metrics.__all__
-    + models.__all__
-    + phase.__all__
-    + plotting.__all__
+_SUBMODULES = frozenset(
+    {
+        "animation",
+        "integrators",
+        "lie",
+        "lmi",
+        "metrics",
+        "norms",
+        "pendulum",
+        "phantom",
+        "phase",
+        "plotting",
+        "quadcopter",
+        "scheduling",
+        "simulation",
+    }
 )
 
 
 def __getattr__(name: str) -> Any:
-    if name == "lmi":
-        return import_module(".lmi", __name__)
-    if name in _LAZY:
-        return getattr(import_module("." + _LAZY[name], __name__), name)
+    if name in _SUBMODULES:
+        return import_module("." + name, __name__)
     raise AttributeError(f"module 'helpers' has no attribute {name!r}")

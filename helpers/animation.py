@@ -241,7 +241,7 @@ def to_html(
     max_mb: float = 8.0,
     dpi: float | None = None,
     mode: str = "loop",
-) -> "HTML":
+) -> HTML:
     """Render an animation into a player that runs in a static HTML page.
 
     Every frame is drawn now and embedded as a PNG image in a JavaScript

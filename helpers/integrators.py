@@ -31,8 +31,9 @@ Differential-Algebraic Problems*, 2nd ed., Springer, 1996, §IV.3.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable, Literal
+from typing import Literal
 
 import numpy as np
 

@@ -19,7 +19,7 @@ Equations* 28, 381–389, 1978.
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import sympy as sp
 

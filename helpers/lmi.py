@@ -82,15 +82,15 @@ from __future__ import annotations
 
 import dataclasses
 import time
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Callable, Mapping, Sequence
+from typing import Any
 
 import cvxpy as cp
 import numpy as np
 
-from ._validation import DimensionError, as_finite_array
-
 from ._lmi_names import LMI_NAMES
+from ._validation import DimensionError, as_finite_array
 
 __all__ = list(LMI_NAMES)  # listed in _lmi_names.py, which helpers/__init__ reads without cvxpy
 
@@ -167,7 +167,7 @@ class Timings:
         """``total`` minus the four stages: interface and input tests."""
         return self.total - (self.construction + self.compile + self.solve + self.verify)
 
-    def __add__(self, other: "Timings") -> "Timings":
+    def __add__(self, other: Timings) -> Timings:
         if not isinstance(other, Timings):
             return NotImplemented
         return Timings(*(a + b for a, b in zip(dataclasses.astuple(self), dataclasses.astuple(other))))

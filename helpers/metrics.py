@@ -1,9 +1,11 @@
-"""Time-domain metrics of a step response.
+"""Time-domain metrics of a simulated signal, for any plant.
 
-One function, :func:`step_metrics`, computes the four classic figures of
-merit of a sampled step response (rise time, settling time, overshoot,
-steady-state error) and returns them as a read-only mapping,
-:class:`StepMetrics`.  Bad input raises :class:`StepMetricsError`, a
+:func:`step_metrics` computes the four classic figures of merit of a sampled
+step response (rise time, settling time, overshoot, steady-state error) and
+returns them as a read-only mapping, :class:`StepMetrics`. :func:`trapezoid`
+integrates a sampled signal, :func:`time_above` measures how long it exceeds
+a limit between samples (crossings located on the linear interpolant, not
+counted in whole steps). Bad input raises :class:`StepMetricsError`, a
 :class:`ValueError` whose message names the offending argument.
 """
 
@@ -17,7 +19,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["StepMetrics", "StepMetricsError", "step_metrics"]
+__all__ = [
+    "StepMetrics",
+    "StepMetricsError",
+    "step_metrics",
+    "trapezoid",
+    "time_above",
+]
 
 
 class StepMetricsError(ValueError):
@@ -269,3 +277,85 @@ def _crossing(t: NDArray[np.float64], e: NDArray[np.float64], k: int,
     which differ."""
     frac = (level - e[k]) / (e[k + 1] - e[k])
     return float(t[k] + frac * (t[k + 1] - t[k]))
+
+
+def trapezoid(y: ArrayLike, t: ArrayLike) -> float:
+    """Trapezoid sum ``sum (y[k] + y[k+1]) / 2 (t[k+1] - t[k])`` of samples y(t).
+
+    Accurate only if y is smooth on the grid; for a fast transient integrate
+    the signal as an extra state of the simulation instead.
+
+    Examples
+    --------
+    >>> trapezoid([0.0, 1.0, 2.0], [0.0, 1.0, 2.0])
+    2.0
+    """
+    yy = _real_array("y", y)
+    tt = _real_array("t", t)
+    if yy.ndim != 1 or tt.shape != yy.shape:
+        raise StepMetricsError(
+            f"y and t must be 1-D of one length; got {yy.shape} and {tt.shape}"
+        )
+    return float(np.sum(0.5 * (yy[1:] + yy[:-1]) * np.diff(tt)))
+
+
+def time_above(t: ArrayLike, y: ArrayLike, level: ArrayLike) -> float:
+    """Total time during which some channel of y exceeds its level.
+
+    Between samples y is the linear interpolant; each crossing is located
+    inside its step, and the intervals of the channels are joined (a time
+    counts once when several channels exceed together).
+
+    Parameters
+    ----------
+    t : array_like, shape (N,)
+        Increasing sample times, s.
+    y : array_like, shape (N,) or (N, k)
+        Samples (e.g. ``abs(tau)``).
+    level : float or array_like, shape (k,)
+        Limit of each channel.
+
+    Returns
+    -------
+    float
+        Time in the units of t.
+
+    Examples
+    --------
+    >>> time_above([0.0, 1.0, 2.0], [0.0, 2.0, 0.0], 1.0)  # from 0.5 to 1.5
+    1.0
+    >>> time_above([0.0, 1.0], [[2.0, 0.0], [0.0, 2.0]], [1.0, 1.0])
+    1.0
+    """
+    tt = _real_array("t", t)
+    yy = _real_array("y", y)
+    if yy.ndim == 1:
+        yy = yy[:, None]
+    if tt.ndim != 1 or yy.ndim != 2 or yy.shape[0] != tt.size or tt.size < 2:
+        raise StepMetricsError(
+            f"t must have shape (N,), N >= 2, and y (N,) or (N, k); got {tt.shape}"
+            f" and {np.shape(y)}"
+        )
+    if np.any(np.diff(tt) <= 0):
+        raise StepMetricsError("t must be strictly increasing")
+    lv = np.broadcast_to(_real_array("level", level), yy.shape[1:])
+    e = yy - lv  # > 0: above
+    total = 0.0
+    for k in np.flatnonzero(np.any((e[:-1] > 0) | (e[1:] > 0), axis=1)):
+        pieces = []
+        for a, b in zip(e[k], e[k + 1]):
+            if a > 0 and b > 0:
+                pieces.append((0.0, 1.0))
+            elif a > 0:
+                pieces.append((0.0, a / (a - b)))
+            elif b > 0:
+                pieces.append((a / (a - b), 1.0))
+        pieces.sort()
+        covered, end = 0.0, 0.0
+        for lo, hi in pieces:
+            lo = max(lo, end)
+            if hi > lo:
+                covered += hi - lo
+                end = hi
+        total += covered * (tt[k + 1] - tt[k])
+    return float(total)

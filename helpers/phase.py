@@ -12,8 +12,9 @@ H. K. Khalil, *Nonlinear Systems*, 3rd ed., Prentice Hall, 2002, §2.1–2.3
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any, Callable, Sequence
+from typing import Any
 
 import numpy as np
 

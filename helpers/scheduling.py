@@ -41,20 +41,16 @@ D. Liberzon, *Switching in Systems and Control*, Birkhäuser, 2003, ch. 2 and 3
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Callable, Sequence
+from typing import Any
 
 import numpy as np
 
-from ._quadcopter import (
-    PerformanceChannels,
-    QuadParams,
-    _StackedWind,
-    hover_input,
-    linearize_hover,
-    performance_channels,
-)
 from ._validation import DimensionError, as_finite_array, check_time_grid
+from .quadcopter.channels import PerformanceChannels, performance_channels
+from .quadcopter.model import QuadParams, hover_input, linearize_hover
+from .quadcopter.simulation import _StackedWind
 
 __all__ = [
     "SchedulingError",

@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from helpers.integrators import rk4
-from helpers.models import PendulumParams, closed_loop, pendulum, pendulum_energy
+from helpers.pendulum import PendulumParams, pendulum, pendulum_energy
+from helpers.simulation import closed_loop
 
 
 def test_upright_is_an_equilibrium_and_linearization_matches_physics():
@@ -44,11 +45,48 @@ def test_batch_and_bad_input():
 
 
 def test_package_exports_match_the_modules():
-    # the lazily loaded lmi names must be exactly lmi.__all__, and every export must resolve
+    # a short top level; every module's __all__ resolves; a plant package exports
+    # exactly its files' names; no public name has two homes among the modules
+    import importlib
+
     import helpers
     import helpers.lmi as lmi
 
-    assert set(helpers._LAZY) == set(lmi.__all__)
+    assert set(helpers.__all__) == {
+        "euler", "rk4", "explicit_rk", "implicit_euler", "style", "DimensionError"
+    }
     for name in helpers.__all__:
         assert getattr(helpers, name) is not None
-    assert helpers.hinf_state_feedback is lmi.hinf_state_feedback
+    files = {
+        "quadcopter": ("model", "rotors", "channels", "scenarios", "simulation",
+                       "pid", "metrics"),
+        "phantom": ("kinematics", "dynamics", "trajectories", "tracking"),
+    }
+    homes: dict[str, str] = {}
+    for pkg, subs in files.items():
+        package = importlib.import_module(f"helpers.{pkg}")
+        names = []
+        for sub in subs:
+            mod = importlib.import_module(f"helpers.{pkg}.{sub}")
+            names += mod.__all__
+            for name in mod.__all__:
+                assert getattr(package, name) is getattr(mod, name)
+                assert homes.setdefault(name, mod.__name__) == mod.__name__
+        assert sorted(package.__all__) == sorted(names)
+    for m in ("integrators", "simulation", "norms", "metrics", "pendulum", "lie",
+              "phase", "plotting", "animation", "scheduling", "lmi"):
+        mod = importlib.import_module(f"helpers.{m}")
+        for name in mod.__all__:
+            assert getattr(mod, name) is not None
+            assert homes.setdefault(name, mod.__name__) == mod.__name__, name
+    assert helpers.lmi.hinf_state_feedback is lmi.hinf_state_feedback
+
+
+def test_import_helpers_does_not_load_cvxpy():
+    import subprocess
+    import sys
+
+    code = "import helpers, sys; print('cvxpy' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True,
+                         text=True, check=True)
+    assert out.stdout.strip() == "False"

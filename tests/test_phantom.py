@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from helpers import DimensionError, closed_loop, rk4
-from helpers.models import (
+from helpers import DimensionError, rk4
+from helpers.phantom import (
     MotionReference,
     PhantomParams,
     WorkspaceError,
@@ -31,6 +31,7 @@ from helpers.models import (
     phantom_potential,
     rose_trajectory,
 )
+from helpers.simulation import closed_loop
 
 P = PhantomParams()
 INERTIAS = [f"I_{b}{ax}" for b in ("a", "c", "be", "df") for ax in ("xx", "yy", "zz")] + ["I_baseyy"]

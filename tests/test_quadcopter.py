@@ -11,8 +11,9 @@ import dataclasses
 import numpy as np
 import pytest
 
-from helpers import DimensionError, NonFiniteStateError, rk4
-from helpers.models import (
+from helpers import DimensionError, rk4
+from helpers.integrators import NonFiniteStateError
+from helpers.quadcopter import (
     INPUT_NAMES,
     STATE_NAMES,
     QuadInputError,

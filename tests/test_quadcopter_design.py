@@ -15,8 +15,8 @@ import pytest
 import scipy.linalg as sla
 
 from helpers import DimensionError, rk4
-from helpers._quadcopter import _hinf_norm
-from helpers.models import (
+from helpers.norms import hinf_norm as _hinf_norm
+from helpers.quadcopter import (
     PERFORMANCE_OUTPUTS,
     PID_INITIAL_STATE,
     SCENARIOS,

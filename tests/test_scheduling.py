@@ -15,7 +15,7 @@ import pytest
 import scipy.linalg as sla
 
 from helpers import DimensionError
-from helpers.models import (
+from helpers.quadcopter import (
     GainSchedule,
     QuadParams,
     closed_loop_norms,

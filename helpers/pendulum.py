@@ -1,29 +1,20 @@
-"""Plant models shared by more than one notebook, in the signature ``f(t, x, u, params)``.
+"""The rigid pendulum on a motor shaft (chapters 1 and 2), angle from the upright.
 
-Each model has a frozen parameter dataclass (with units) and a right-hand
-side that accepts a single state ``(n,)`` or a batch ``(m, n)`` (write
-``x[..., i]``), so that the batched integrators of :mod:`helpers.integrators`
-sweep initial conditions in one call. :func:`closed_loop` turns a plant and a
+The model in the signature ``f(t, x, u, params)`` of every plant in the book:
+a frozen parameter dataclass with units, a right-hand side that accepts a
+single state ``(2,)`` or a batch ``(m, 2)`` (so that the batched integrators
+of :mod:`helpers.integrators` sweep initial conditions in one call), and the
+mechanical energy. :func:`helpers.simulation.closed_loop` turns it and a
 control law into the ``f(t, x)`` an integrator expects.
-
-The larger plants live in files of their own and are re-exported here:
-``helpers/_quadcopter.py`` (quadcopter chapters) and ``helpers/_phantom.py``
-(the PHANToM arm of the passivity chapter).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 
-from ._phantom import *  # noqa: E402,F401,F403  (the PHANToM arm, its own file)
-from ._phantom import __all__ as _phantom_all
-from ._quadcopter import *  # noqa: E402,F401,F403  (the quadcopter, its own file)
-from ._quadcopter import __all__ as _quadcopter_all
-
-__all__ = ["PendulumParams", "pendulum", "pendulum_energy", "closed_loop"] + _phantom_all + _quadcopter_all
+__all__ = ["PendulumParams", "pendulum", "pendulum_energy"]
 
 
 @dataclass(frozen=True)
@@ -51,9 +42,13 @@ class PendulumParams:
         for name in ("m", "l", "g"):
             v = getattr(self, name)
             if not (np.isfinite(v) and v > 0):
-                raise ValueError(f"PendulumParams.{name} must be positive and finite; got {v!r}")
+                raise ValueError(
+                    f"PendulumParams.{name} must be positive and finite; got {v!r}"
+                )
         if not (np.isfinite(self.b) and self.b >= 0):
-            raise ValueError(f"PendulumParams.b must be >= 0 and finite; got {self.b!r}")
+            raise ValueError(
+                f"PendulumParams.b must be >= 0 and finite; got {self.b!r}"
+            )
 
     @property
     def inertia(self) -> float:
@@ -61,7 +56,9 @@ class PendulumParams:
         return self.m * self.l**2
 
 
-def pendulum(t: float, x: np.ndarray, u: np.ndarray | float, params: PendulumParams) -> np.ndarray:
+def pendulum(
+    t: float, x: np.ndarray, u: np.ndarray | float, params: PendulumParams
+) -> np.ndarray:
     """Pendulum dynamics ``m l² θ'' = m g l sin θ − b θ' + u``, θ = 0 upright.
 
     Parameters
@@ -84,7 +81,9 @@ def pendulum(t: float, x: np.ndarray, u: np.ndarray | float, params: PendulumPar
         raise ValueError(f"x must have shape (2,) or (m, 2); got {x.shape}")
     p = params
     theta, omega = x[..., 0], x[..., 1]
-    alpha = (p.m * p.g * p.l * np.sin(theta) - p.b * omega + np.asarray(u, dtype=float)) / p.inertia
+    alpha = (
+        p.m * p.g * p.l * np.sin(theta) - p.b * omega + np.asarray(u, dtype=float)
+    ) / p.inertia
     return np.stack([omega, alpha], axis=-1)
 
 
@@ -93,16 +92,3 @@ def pendulum_energy(x: np.ndarray, params: PendulumParams) -> np.ndarray:
     x = np.asarray(x, dtype=float)
     p = params
     return 0.5 * p.inertia * x[..., 1] ** 2 + p.m * p.g * p.l * np.cos(x[..., 0])
-
-
-def closed_loop(
-    plant: Callable[..., np.ndarray],
-    law: Callable[[float, np.ndarray], np.ndarray | float],
-    params: object,
-) -> Callable[[float, np.ndarray], np.ndarray]:
-    """``f(t, x) = plant(t, x, law(t, x), params)``: a closed loop for the integrators."""
-
-    def f(t: float, x: np.ndarray) -> np.ndarray:
-        return plant(t, x, law(t, x), params)
-
-    return f

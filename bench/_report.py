@@ -1,17 +1,20 @@
-"""The one table ``make bench`` prints, and small timing utilities the benchmarks share."""
+"""The one table ``make bench`` prints, and small timing utilities the benchmarks
+share."""
+
 from __future__ import annotations
 
 import statistics
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 __all__ = ["Row", "best_of", "markdown", "fit_exponent"]
 
 
 @dataclass
 class Row:
-    """One measured comparison: ``ours`` against ``theirs`` (a ratio), or one value against a target."""
+    """One measured comparison: ``ours`` against ``theirs`` (a ratio), or one value
+    against a target."""
 
     area: str
     what: str
@@ -23,7 +26,15 @@ class Row:
 
     def cells(self) -> list[str]:
         ok = {True: "yes", False: "**no**", None: ""}[self.met]
-        return [self.area, self.what, self.value, self.compared_with, self.ratio, self.target, ok]
+        return [
+            self.area,
+            self.what,
+            self.value,
+            self.compared_with,
+            self.ratio,
+            self.target,
+            ok,
+        ]
 
 
 HEADER = ["area", "measurement", "measured", "compared with", "ratio", "target", "met"]
@@ -31,13 +42,17 @@ HEADER = ["area", "measurement", "measured", "compared with", "ratio", "target",
 
 def markdown(rows: list[list[str]], header: list[str]) -> str:
     """A Markdown table (GitHub style) of string cells."""
-    lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
+    lines = [
+        "| " + " | ".join(header) + " |",
+        "|" + "|".join("---" for _ in header) + "|",
+    ]
     lines += ["| " + " | ".join(r) + " |" for r in rows]
     return "\n".join(lines)
 
 
 def best_of(fn: Callable[[], object], repeat: int = 3) -> float:
-    """Median wall time of ``repeat`` calls of ``fn`` (s); the first call also warms caches."""
+    """Median wall time of ``repeat`` calls of ``fn`` (s); the first call also warms
+    caches."""
     times = []
     for _ in range(max(1, repeat)):
         t0 = time.perf_counter()

@@ -1,4 +1,5 @@
-"""What the book costs to run: every notebook, `make test`, `make book`, and the first set-up.
+"""What the book costs to run: every notebook, `make test`, `make book`, and the first
+set-up.
 
 * Each notebook executed alone in a fresh kernel (``bench/notebook_times.py``),
   one after the other, so no two compete for the cores.
@@ -11,6 +12,7 @@
 
 Run alone with ``.venv/bin/python bench/book.py [--no-clone]``.
 """
+
 from __future__ import annotations
 
 import os
@@ -32,11 +34,20 @@ MAKE_TARGET = 180.0  # s
 
 def _timed(cmd: list[str], cwd: Path, env: dict[str, str] | None = None) -> float:
     t0 = time.perf_counter()
-    res = subprocess.run(cmd, cwd=cwd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    res = subprocess.run(
+        cmd,
+        cwd=cwd,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
     wall = time.perf_counter() - t0
     if res.returncode != 0:
         tail = "\n".join(res.stdout.splitlines()[-30:])
-        raise RuntimeError(f"{' '.join(cmd)} failed in {cwd} (status {res.returncode}):\n{tail}")
+        raise RuntimeError(
+            f"{' '.join(cmd)} failed in {cwd} (status {res.returncode}):\n{tail}"
+        )
     return wall
 
 
@@ -47,16 +58,34 @@ def notebooks() -> tuple[list[Row], list[str]]:
     total = sum(r["wall"] for r in results)
     ok = all(r["wall"] <= NOTEBOOK_TARGET for r in results)
     rows = [
-        Row("book", f"slowest notebook ({slowest['name']}), alone", f"{slowest['wall']:.1f} s",
-            target=f"≤ {NOTEBOOK_TARGET:.0f} s each", met=ok),
-        Row("book", f"all {len(results)} notebooks, one after the other", f"{total:.0f} s"),
+        Row(
+            "book",
+            f"slowest notebook ({slowest['name']}), alone",
+            f"{slowest['wall']:.1f} s",
+            target=f"≤ {NOTEBOOK_TARGET:.0f} s each",
+            met=ok,
+        ),
+        Row(
+            "book",
+            f"all {len(results)} notebooks, one after the other",
+            f"{total:.0f} s",
+        ),
     ]
     table = markdown(
-        [[r["name"], f"{r['wall']:.1f}", f"{r['cpu']:.1f}", f"{r['slow_cell'][0]:.1f} (code cell {r['slow_cell'][1]})"]
-         for r in results],
+        [
+            [
+                r["name"],
+                f"{r['wall']:.1f}",
+                f"{r['cpu']:.1f}",
+                f"{r['slow_cell'][0]:.1f} (code cell {r['slow_cell'][1]})",
+            ]
+            for r in results
+        ],
         ["notebook", "wall (s)", "kernel CPU (s)", "slowest cell (s)"],
     )
-    return rows, ["Every notebook executed alone, in a fresh kernel (nbclient):\n\n" + table]
+    return rows, [
+        "Every notebook executed alone, in a fresh kernel (nbclient):\n\n" + table
+    ]
 
 
 def clone_timings() -> tuple[list[Row], list[str]]:
@@ -66,7 +95,9 @@ def clone_timings() -> tuple[list[Row], list[str]]:
         subprocess.run(["git", "clone", "-q", str(ROOT), str(clone)], check=True)
         env = dict(os.environ, PIP_NO_CACHE_DIR="1")
         t_setup = _timed(["make", "venv"], clone, env)
-        env = dict(os.environ, CN_REQUIRE_BROWSER=os.environ.get("CN_REQUIRE_BROWSER", "1"))
+        env = dict(
+            os.environ, CN_REQUIRE_BROWSER=os.environ.get("CN_REQUIRE_BROWSER", "1")
+        )
         t_test = _timed(["make", "test"], clone, env)
         shutil.rmtree(clone / "book" / "_build")
         t_book = _timed(["make", "book"], clone, env)
@@ -74,12 +105,30 @@ def clone_timings() -> tuple[list[Row], list[str]]:
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     rows = [
-        Row("book", "`make test`, fresh clone, warm `.venv` (what CI runs after set-up)", f"{t_test:.0f} s",
-            target=f"≤ {MAKE_TARGET:.0f} s", met=t_test <= MAKE_TARGET),
-        Row("book", "`make book`, empty `book/_build`, warm `.venv`", f"{t_book:.0f} s",
-            target=f"≤ {MAKE_TARGET:.0f} s", met=t_book <= MAKE_TARGET),
-        Row("book", "`make book` again, nothing changed (render only)", f"{t_again:.0f} s"),
-        Row("book", "cold set-up: new `.venv` from `environment.txt`, no pip cache", f"{t_setup:.0f} s"),
+        Row(
+            "book",
+            "`make test`, fresh clone, warm `.venv` (what CI runs after set-up)",
+            f"{t_test:.0f} s",
+            target=f"≤ {MAKE_TARGET:.0f} s",
+            met=t_test <= MAKE_TARGET,
+        ),
+        Row(
+            "book",
+            "`make book`, empty `book/_build`, warm `.venv`",
+            f"{t_book:.0f} s",
+            target=f"≤ {MAKE_TARGET:.0f} s",
+            met=t_book <= MAKE_TARGET,
+        ),
+        Row(
+            "book",
+            "`make book` again, nothing changed (render only)",
+            f"{t_again:.0f} s",
+        ),
+        Row(
+            "book",
+            "cold set-up: new `.venv` from `environment.txt`, no pip cache",
+            f"{t_setup:.0f} s",
+        ),
     ]
     return rows, []
 

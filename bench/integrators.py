@@ -17,6 +17,7 @@ step / time of four right-hand-side calls on the same batch), and how the cost
 grows with the batch size and the number of steps. Run alone with
 ``.venv/bin/python bench/integrators.py [--quick]``.
 """
+
 from __future__ import annotations
 
 import sys
@@ -107,11 +108,15 @@ def run(quick: bool = False) -> tuple[list[Row], list[str]]:
     if chosen is None:
         raise RuntimeError("RK45 did not reach RK4's accuracy down to rtol = 1e-10")
     rtol, err_ivp = chosen
-    t_ivp = scale * best_of(lambda: _solve_ivp_all(f, sub, t, method="RK45", rtol=rtol, atol=rtol * 1e-2),
-                            1 if quick else 2)
+    t_ivp = scale * best_of(
+        lambda: _solve_ivp_all(f, sub, t, method="RK45", rtol=rtol, atol=rtol * 1e-2),
+        1 if quick else 2,
+    )
 
     Y_loop = np.stack([rk4_python_loop(f, s, t) for s in sub], axis=1)
-    assert np.allclose(Y_loop, X[:, ::SUBSET], rtol=0, atol=1e-9), "the loop RK4 is not the same method"
+    assert np.allclose(Y_loop, X[:, ::SUBSET], rtol=0, atol=1e-9), (
+        "the loop RK4 is not the same method"
+    )
     t_loop = scale * best_of(lambda: [rk4_python_loop(f, s, t) for s in sub], 1)
 
     # Overhead against the floor: four right-hand-side calls on the same batch per step.
@@ -120,39 +125,81 @@ def run(quick: bool = False) -> tuple[list[Row], list[str]]:
     overhead = (t_rk4 / steps) / (4 * t_rhs)
 
     rows = [
-        Row("integrators", "`helpers.rk4`, 1,000 pendulum states, 10 s at h = 0.01 s",
-            f"{t_rk4:.3f} s (max error {err_rk4:.1e} rad)"),
-        Row("integrators", f"vs `solve_ivp` RK45 looped (rtol {rtol:.0e}, error {err_ivp:.1e})",
-            f"{t_rk4:.3f} s", f"{t_ivp:.1f} s", f"{t_ivp / t_rk4:.0f}×", "≥ 100×", t_ivp / t_rk4 >= 100),
-        Row("integrators", "vs per-trajectory Python-loop RK4",
-            f"{t_rk4:.3f} s", f"{t_loop:.1f} s", f"{t_loop / t_rk4:.0f}×", "≥ 100×", t_loop / t_rk4 >= 100),
-        Row("integrators", "time per RK4 step / four right-hand-side calls (batch 1,000)",
-            f"{1e6 * t_rk4 / steps:.0f} µs", f"{4e6 * t_rhs:.0f} µs", f"{overhead:.2f}", "≤ 1.4",
-            overhead <= 1.4),
+        Row(
+            "integrators",
+            "`helpers.rk4`, 1,000 pendulum states, 10 s at h = 0.01 s",
+            f"{t_rk4:.3f} s (max error {err_rk4:.1e} rad)",
+        ),
+        Row(
+            "integrators",
+            f"vs `solve_ivp` RK45 looped (rtol {rtol:.0e}, error {err_ivp:.1e})",
+            f"{t_rk4:.3f} s",
+            f"{t_ivp:.1f} s",
+            f"{t_ivp / t_rk4:.0f}×",
+            "≥ 100×",
+            t_ivp / t_rk4 >= 100,
+        ),
+        Row(
+            "integrators",
+            "vs per-trajectory Python-loop RK4",
+            f"{t_rk4:.3f} s",
+            f"{t_loop:.1f} s",
+            f"{t_loop / t_rk4:.0f}×",
+            "≥ 100×",
+            t_loop / t_rk4 >= 100,
+        ),
+        Row(
+            "integrators",
+            "time per RK4 step / four right-hand-side calls (batch 1,000)",
+            f"{1e6 * t_rk4 / steps:.0f} µs",
+            f"{4e6 * t_rhs:.0f} µs",
+            f"{overhead:.2f}",
+            "≤ 1.4",
+            overhead <= 1.4,
+        ),
     ]
 
-    # Growth with the batch size (1,000 steps) and with the number of steps (batch 1,000).
+    # Growth with the batch size (1,000 steps) and with the number of steps (batch
+    # 1,000).
     rng = np.random.default_rng(20261214)
     batches = [1, 10, 100, 1000] if quick else [1, 10, 100, 1000, 10000]
     t_batch = []
     for m in batches:
         xb = np.column_stack([rng.uniform(-np.pi, np.pi, m), rng.uniform(-6, 6, m)])
-        t_batch.append(best_of(lambda: rk4(f, xb, t), repeat))
+        t_batch.append(best_of(lambda xb=xb: rk4(f, xb, t), repeat))
     n_steps = [100, 1000, 10000] if not quick else [100, 1000]
-    t_steps = [best_of(lambda: rk4(f, x0, np.arange(n + 1) * H), repeat) for n in n_steps]
+    t_steps = [
+        best_of(lambda n=n: rk4(f, x0, np.arange(n + 1) * H), repeat) for n in n_steps
+    ]
     detail = [
         "Cost of `helpers.rk4` against the batch size (1,000 steps of 0.01 s):\n\n"
-        + markdown([[f"{m:,}", f"{tb:.3f}", f"{1e9 * tb / (m * steps):.0f}"] for m, tb in zip(batches, t_batch)],
-                   ["batch", "time (s)", "ns per state-step"])
-        + f"\n\nFitted exponent from batch 100 up: time ∝ batch^{fit_exponent(batches[2:], t_batch[2:]):.2f}"
+        + markdown(
+            [
+                [f"{m:,}", f"{tb:.3f}", f"{1e9 * tb / (m * steps):.0f}"]
+                for m, tb in zip(batches, t_batch)
+            ],
+            ["batch", "time (s)", "ns per state-step"],
+        )
+        + "\n\nFitted exponent from batch 100 up: time ∝"
+        f" batch^{fit_exponent(batches[2:], t_batch[2:]):.2f}"
         " (1 is linear; below 100 states the Python per-step overhead dominates).",
         "Cost against the number of steps (batch 1,000):\n\n"
-        + markdown([[f"{n:,}", f"{ts:.3f}", f"{1e6 * ts / n:.0f}"] for n, ts in zip(n_steps, t_steps)],
-                   ["steps", "time (s)", "µs per step"])
+        + markdown(
+            [
+                [f"{n:,}", f"{ts:.3f}", f"{1e6 * ts / n:.0f}"]
+                for n, ts in zip(n_steps, t_steps)
+            ],
+            ["steps", "time (s)", "µs per step"],
+        )
         + f"\n\nFitted exponent: time ∝ steps^{fit_exponent(n_steps, t_steps):.2f}.",
     ]
-    rows.append(Row("integrators", "growth with batch 100 → " + f"{batches[-1]:,}",
-                    f"∝ batch^{fit_exponent(batches[2:], t_batch[2:]):.2f}"))
+    rows.append(
+        Row(
+            "integrators",
+            "growth with batch 100 → " + f"{batches[-1]:,}",
+            f"∝ batch^{fit_exponent(batches[2:], t_batch[2:]):.2f}",
+        )
+    )
     return rows, detail
 
 

@@ -5,6 +5,7 @@ the slowest cell. Used by ``make bench``; can be run alone::
 
     .venv/bin/python bench/notebook_times.py [notebooks/NN-*.ipynb ...]
 """
+
 from __future__ import annotations
 
 import os
@@ -21,19 +22,25 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def run(path: Path) -> dict:
-    """Execute one notebook in a fresh kernel; its wall time, kernel CPU time and slowest cell."""
+    """Execute one notebook in a fresh kernel; its wall time, kernel CPU time and
+    slowest cell."""
     # The kernel inherits this: figures are drawn as in the book (inline PNG).
     os.environ.setdefault("MPLBACKEND", "module://matplotlib_inline.backend_inline")
     nb = nbformat.read(path, as_version=4)
-    client = NotebookClient(nb, timeout=600, kernel_name="python3",
-                            resources={"metadata": {"path": str(path.parent)}})
+    client = NotebookClient(
+        nb,
+        timeout=600,
+        kernel_name="python3",
+        resources={"metadata": {"path": str(path.parent)}},
+    )
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     client.execute()
     wall = time.perf_counter() - t0
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
-    cells = []  # (seconds, index among the code cells), from nbclient's execution timestamps
+    # (seconds, index among the code cells), from nbclient's execution timestamps
+    cells = []
     code = [c for c in nb.cells if c.cell_type == "code"]
     for i, cell in enumerate(code):
         ex = cell.get("metadata", {}).get("execution", {})
@@ -46,14 +53,22 @@ def run(path: Path) -> dict:
 
 
 def main(argv: list[str]) -> int:
-    paths = [Path(a) for a in argv] or sorted((ROOT / "notebooks").glob("[0-9][0-9]-*.ipynb"))
+    paths = [Path(a) for a in argv] or sorted(
+        (ROOT / "notebooks").glob("[0-9][0-9]-*.ipynb")
+    )
     rows = [run(p.resolve()) for p in paths]
-    print(f"| notebook | wall (s) | kernel CPU (s) | slowest cell (s) |")
+    print("| notebook | wall (s) | kernel CPU (s) | slowest cell (s) |")
     print("|---|---:|---:|---:|")
     for r in rows:
         s, i = r["slow_cell"]
-        print(f"| {r['name']} | {r['wall']:.1f} | {r['cpu']:.1f} | {s:.1f} (code cell {i}) |")
-    print(f"| **total** | {sum(r['wall'] for r in rows):.1f} | {sum(r['cpu'] for r in rows):.1f} | |")
+        print(
+            f"| {r['name']} | {r['wall']:.1f} | {r['cpu']:.1f} | {s:.1f} (code cell"
+            f" {i}) |"
+        )
+    print(
+        f"| **total** | {sum(r['wall'] for r in rows):.1f} |"
+        f" {sum(r['cpu'] for r in rows):.1f} | |"
+    )
     return 0
 
 

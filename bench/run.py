@@ -8,6 +8,7 @@ ten minutes). Timings are wall-clock medians on this machine; they are noisy, so
 ``make test`` asserts none of them. The README's Performance section is this
 output.
 """
+
 from __future__ import annotations
 
 import os
@@ -32,27 +33,43 @@ def machine() -> str:
                 break
     except OSError:
         pass
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True,
-                            text=True).stdout.strip() or "?"
-    return (f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, commit {commit}, {os.cpu_count()} cores "
-            f"({cpu}), Python {platform.python_version()}, load average before the run "
-            f"{os.getloadavg()[0]:.2f}")
+    commit = (
+        subprocess.run(
+            ["git", "rev-parse", "--short", "HEAD"],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+        ).stdout.strip()
+        or "?"
+    )
+    return (
+        f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, commit {commit},"
+        f" {os.cpu_count()} cores "
+        f"({cpu}), Python {platform.python_version()}, load average before the run "
+        f"{os.getloadavg()[0]:.2f}"
+    )
 
 
 def main(argv: list[str]) -> int:
     quick, clone = "--quick" in argv, "--no-clone" not in argv
     header = machine()
     rows, detail = [], []
-    for name, part in (("integrators", lambda: integrators.run(quick)), ("lmi", lambda: lmi.run(quick)),
-                       ("book", lambda: book.run(clone))):
+    for _name, part in (
+        ("integrators", lambda: integrators.run(quick)),
+        ("lmi", lambda: lmi.run(quick)),
+        ("book", lambda: book.run(clone)),
+    ):
         r, d = part()
         rows += r
         detail += d
     print(f"Benchmarks of Control Notebooks: {header}\n")
     print(markdown([r.cells() for r in rows], HEADER))
     missed = [r for r in rows if r.met is False]
-    print(f"\n{sum(r.met is True for r in rows)} targets met, {len(missed)} missed"
-          + (": " + "; ".join(r.what for r in missed) if missed else "") + ".")
+    print(
+        f"\n{sum(r.met is True for r in rows)} targets met, {len(missed)} missed"
+        + (": " + "; ".join(r.what for r in missed) if missed else "")
+        + "."
+    )
     print("\n## Details")
     for d in detail:
         print("\n" + d)

@@ -42,25 +42,39 @@ def as_finite_array(name: str, value: Any, *, dtype: Any = float) -> np.ndarray:
     try:
         arr = np.asarray(value, dtype=dtype)
     except (TypeError, ValueError) as exc:
-        raise ValueError(f"{name} must be a numeric array; got {type(value).__name__}: {exc}") from None
+        raise ValueError(
+            f"{name} must be a numeric array; got {type(value).__name__}: {exc}"
+        ) from None
     if not (np.issubdtype(arr.dtype, np.number) or np.issubdtype(arr.dtype, np.bool_)):
         raise ValueError(f"{name} must be a numeric array; got dtype {arr.dtype}")
     if not np.all(np.isfinite(arr)):
         bad = np.argwhere(~np.isfinite(arr))
         where = tuple(int(i) for i in bad[0]) if bad.size else ()
-        raise ValueError(f"{name} must be finite; found {arr[where] if where else arr} at index {where}")
+        raise ValueError(
+            f"{name} must be finite; found {arr[where] if where else arr} at index"
+            f" {where}"
+        )
     return arr
 
 
-def check_shape(name: str, arr: np.ndarray, shape: tuple[int | None, ...], hint: str = "") -> None:
+def check_shape(
+    name: str, arr: np.ndarray, shape: tuple[int | None, ...], hint: str = ""
+) -> None:
     """Raise :class:`DimensionError` unless ``arr.shape`` matches ``shape``.
 
     ``None`` in ``shape`` matches any length. ``hint`` says where the expected
     size comes from, e.g. ``"(A is 12x12)"``.
     """
-    ok = arr.ndim == len(shape) and all(s is None or s == a for s, a in zip(shape, arr.shape))
+    ok = arr.ndim == len(shape) and all(
+        s is None or s == a for s, a in zip(shape, arr.shape)
+    )
     if not ok:
-        want = "(" + ", ".join("any" if s is None else str(s) for s in shape) + ("," if len(shape) == 1 else "") + ")"
+        want = (
+            "("
+            + ", ".join("any" if s is None else str(s) for s in shape)
+            + ("," if len(shape) == 1 else "")
+            + ")"
+        )
         extra = f" {hint}" if hint else ""
         raise DimensionError(f"{name} must have shape {want}{extra}; got {arr.shape}")
 
@@ -73,7 +87,11 @@ def check_time_grid(t: Any, name: str = "t") -> np.ndarray:
     numpy.ndarray, shape (N,)
         The grid as a float array.
     """
-    arr = np.asarray(t, dtype=float) if not isinstance(t, np.ndarray) or t.dtype != float else t
+    arr = (
+        np.asarray(t, dtype=float)
+        if not isinstance(t, np.ndarray) or t.dtype != float
+        else t
+    )
     if arr.ndim != 1:
         raise DimensionError(f"{name} must be a 1-D time grid; got shape {arr.shape}")
     if arr.size < 2:
@@ -85,6 +103,7 @@ def check_time_grid(t: Any, name: str = "t") -> np.ndarray:
     if np.any(steps <= 0):
         k = int(np.argmax(steps <= 0))
         raise ValueError(
-            f"{name} must be strictly increasing; {name}[{k + 1}] = {arr[k + 1]!r} <= {name}[{k}] = {arr[k]!r}"
+            f"{name} must be strictly increasing; {name}[{k + 1}] = {arr[k + 1]!r} <="
+            f" {name}[{k}] = {arr[k]!r}"
         )
     return arr

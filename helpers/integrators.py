@@ -59,7 +59,8 @@ class NonFiniteStateError(FloatingPointError):
 
 
 class ConvergenceError(ArithmeticError):
-    """Newton's method in an implicit step did not converge; the message names the step."""
+    """Newton's method in an implicit step did not converge; the message names the
+    step."""
 
 
 @dataclass(frozen=True)
@@ -92,9 +93,15 @@ class ButcherTableau:
         c = np.asarray(self.c, dtype=float)
         s = b.size
         if A.shape != (s, s) or c.shape != (s,) or b.ndim != 1:
-            raise DimensionError(f"tableau {self.name!r}: A must be ({s}, {s}) and c ({s},); got {A.shape}, {c.shape}")
+            raise DimensionError(
+                f"tableau {self.name!r}: A must be ({s}, {s}) and c ({s},); got"
+                f" {A.shape}, {c.shape}"
+            )
         if np.any(np.triu(A) != 0):
-            raise ValueError(f"tableau {self.name!r}: A must be strictly lower triangular (explicit method)")
+            raise ValueError(
+                f"tableau {self.name!r}: A must be strictly lower triangular (explicit"
+                " method)"
+            )
         for name, arr in (("A", A), ("b", b), ("c", c)):
             arr.setflags(write=False)
             object.__setattr__(self, name, arr)
@@ -136,32 +143,47 @@ def _check_x0(x0: object) -> np.ndarray:
     if not np.issubdtype(x.dtype, np.number) or np.issubdtype(x.dtype, np.bool_):
         raise ValueError(f"x0 must be a numeric array; got dtype {x.dtype}")
     if x.ndim not in (1, 2) or x.shape[-1] == 0 or x.size == 0:
-        raise DimensionError(f"x0 must have shape (n,) or a batch (m, n) with n, m >= 1; got {x.shape}")
+        raise DimensionError(
+            f"x0 must have shape (n,) or a batch (m, n) with n, m >= 1; got {x.shape}"
+        )
     return x.astype(np.result_type(x.dtype, float), copy=True)
 
 
 def _call(f: RHS, t: float, x: np.ndarray, k: int) -> np.ndarray:
     dx = np.asarray(f(t, x))
-    if dx.dtype.kind in "biu":  # integer slopes: the in-place arithmetic of a step needs floats
+    if (
+        dx.dtype.kind in "biu"
+    ):  # integer slopes: the in-place arithmetic of a step needs floats
         dx = dx.astype(float)
     if dx.shape != x.shape:
         raise DimensionError(
-            f"f(t, x) must return an array with the shape of x {x.shape}; got {dx.shape} at step {k} (t = {t:g})"
+            f"f(t, x) must return an array with the shape of x {x.shape}; got"
+            f" {dx.shape} at step {k} (t = {t:g})"
         )
     return dx
 
 
-def _nonfinite(method: str, k: int, t: np.ndarray, x: np.ndarray) -> NonFiniteStateError:
+def _nonfinite(
+    method: str, k: int, t: np.ndarray, x: np.ndarray
+) -> NonFiniteStateError:
     rows = np.unique(np.argwhere(~np.isfinite(x))[:, 0]) if x.ndim == 2 else None
-    which = f" in batch rows {rows[:5].tolist()}{'...' if rows.size > 5 else ''}" if rows is not None else ""
+    which = (
+        f" in batch rows {rows[:5].tolist()}{'...' if rows.size > 5 else ''}"
+        if rows is not None
+        else ""
+    )
     return NonFiniteStateError(
-        f"{method}: the state became non-finite at step {k} (t = {t[k]:g}, from t = {t[k - 1]:g}){which}; "
+        f"{method}: the state became non-finite at step {k} (t = {t[k]:g}, from t ="
+        f" {t[k - 1]:g}){which}; "
         "the solution blew up or the step is too large for this problem"
     )
 
 
-def explicit_rk(f: RHS, x0: object, t: object, method: str | ButcherTableau = "rk4") -> np.ndarray:
-    """Integrate ``dx/dt = f(t, x)`` on the grid ``t`` with an explicit Runge–Kutta method.
+def explicit_rk(
+    f: RHS, x0: object, t: object, method: str | ButcherTableau = "rk4"
+) -> np.ndarray:
+    """Integrate ``dx/dt = f(t, x)`` on the grid ``t`` with an explicit Runge–Kutta
+    method.
 
     Parameters
     ----------
@@ -203,11 +225,16 @@ def explicit_rk(f: RHS, x0: object, t: object, method: str | ButcherTableau = "r
         try:
             tab = METHODS[method]
         except KeyError:
-            raise ValueError(f"method must be one of {sorted(METHODS)} or a ButcherTableau; got {method!r}") from None
+            raise ValueError(
+                f"method must be one of {sorted(METHODS)} or a ButcherTableau; got"
+                f" {method!r}"
+            ) from None
     elif isinstance(method, ButcherTableau):
         tab = method
     else:
-        raise ValueError(f"method must be a name or a ButcherTableau; got {type(method).__name__}")
+        raise ValueError(
+            f"method must be a name or a ButcherTableau; got {type(method).__name__}"
+        )
     tt = check_time_grid(t)
     x = _check_x0(x0)
     X = np.empty((tt.size,) + x.shape, dtype=x.dtype)
@@ -238,7 +265,11 @@ def explicit_rk(f: RHS, x0: object, t: object, method: str | ButcherTableau = "r
             k_stage[i] = _call(f, tn + c[i] * h, xi, n)
         step = None
         for w, idx in weights:
-            term = k_stage[idx[0]] + k_stage[idx[1]] if len(idx) > 1 else k_stage[idx[0]] * 1.0
+            term = (
+                k_stage[idx[0]] + k_stage[idx[1]]
+                if len(idx) > 1
+                else k_stage[idx[0]] * 1.0
+            )
             for i in idx[2:]:
                 term += k_stage[i]
             term *= h * w
@@ -247,7 +278,8 @@ def explicit_rk(f: RHS, x0: object, t: object, method: str | ButcherTableau = "r
             else:
                 step += term
         x = x + step  # not in place: the state may be complex while f returns reals
-        # One reduction instead of isfinite().all(); a sum that overflows is checked in full.
+        # One reduction instead of isfinite().all(); a sum that overflows is checked in
+        # full.
         if not np.isfinite(x.sum()) and not np.isfinite(x).all():
             raise _nonfinite(tab.name, n + 1, tt, x)
         X[n + 1] = x
@@ -279,7 +311,8 @@ def rk4(f: RHS, x0: object, t: object) -> np.ndarray:
 
 
 def _fd_jacobian(f: RHS, t: float, y: np.ndarray, fy: np.ndarray, k: int) -> np.ndarray:
-    """Forward-difference Jacobian, shape y.shape + (n,); one batched call of f per column."""
+    """Forward-difference Jacobian, shape y.shape + (n,); one batched call of f per
+    column."""
     n = y.shape[-1]
     J = np.empty(y.shape + (n,), dtype=y.dtype)
     sqrt_eps = np.sqrt(np.finfo(float).eps)
@@ -304,7 +337,8 @@ def implicit_euler(
     max_iter: int = 50,
     predictor: Literal["previous", "euler"] = "previous",
 ) -> np.ndarray:
-    """Backward (implicit) Euler, ``x[k+1] = x[k] + h f(t[k+1], x[k+1])``, solved by Newton.
+    """Backward (implicit) Euler, ``x[k+1] = x[k] + h f(t[k+1], x[k+1])``, solved by
+    Newton.
 
     Each step solves ``r(y) = y - x[k] - h f(t[k+1], y) = 0`` by Newton's method
     ``y <- y - (I - h J(y))^{-1} r(y)``. First order, A- and L-stable: the step
@@ -378,17 +412,20 @@ def implicit_euler(
                 J = np.asarray(jac(t1, y))
                 if J.shape != y.shape + (n,):
                     raise DimensionError(
-                        f"jac(t, x) must return shape {y.shape + (n,)} (x.shape + (n,)); got {J.shape} at step {k}"
+                        f"jac(t, x) must return shape {y.shape + (n,)} (x.shape +"
+                        f" (n,)); got {J.shape} at step {k}"
                     )
             if not np.isfinite(J).all():
                 raise ConvergenceError(
-                    f"implicit_euler: non-finite Jacobian at step {k + 1} (t = {t1:g}), Newton iteration {it}"
+                    f"implicit_euler: non-finite Jacobian at step {k + 1} (t ="
+                    f" {t1:g}), Newton iteration {it}"
                 )
             try:
                 dy = np.linalg.solve(eye - h * J, r[..., None])[..., 0]
             except np.linalg.LinAlgError:
                 raise ConvergenceError(
-                    f"implicit_euler: singular Newton matrix I - hJ at step {k + 1} (t = {t1:g}), iteration {it}"
+                    f"implicit_euler: singular Newton matrix I - hJ at step {k + 1} (t"
+                    f" = {t1:g}), iteration {it}"
                 ) from None
             y = y - dy
             if not np.isfinite(y).all():
@@ -397,7 +434,8 @@ def implicit_euler(
                 break
         else:
             raise ConvergenceError(
-                f"implicit_euler: Newton did not converge in {max_iter} iterations at step {k + 1} (t = {t1:g}); "
+                f"implicit_euler: Newton did not converge in {max_iter} iterations at"
+                f" step {k + 1} (t = {t1:g}); "
                 "reduce the step or supply an exact jac"
             )
         x = y
@@ -407,8 +445,11 @@ def implicit_euler(
     return X
 
 
-def richardson_error(fine: np.ndarray, coarse: np.ndarray, order: int = 4) -> np.ndarray:
-    """Estimate the global error of a run with step h from a run with step 2h (Richardson).
+def richardson_error(
+    fine: np.ndarray, coarse: np.ndarray, order: int = 4
+) -> np.ndarray:
+    """Estimate the global error of a run with step h from a run with step 2h
+    (Richardson).
 
     With ``X_h = x + C h^p`` and ``X_2h = x + C (2h)^p`` the error of the fine
     run is ``(X_h − X_2h) / (2^p − 1)`` to leading order.
@@ -436,6 +477,7 @@ def richardson_error(fine: np.ndarray, coarse: np.ndarray, order: int = 4) -> np
         raise ValueError(f"order must be a positive integer; got {order!r}")
     if fine[::2].shape != coarse.shape:
         raise DimensionError(
-            f"coarse must have the shape of fine[::2] {fine[::2].shape} (a grid of step 2h); got {coarse.shape}"
+            f"coarse must have the shape of fine[::2] {fine[::2].shape} (a grid of"
+            f" step 2h); got {coarse.shape}"
         )
     return np.abs(fine[::2] - coarse) / (2**order - 1)

@@ -33,12 +33,17 @@ def _as_column(name: str, v: object, n: int | None = None) -> sp.Matrix:
     if M.shape[1] != 1:
         raise ValueError(f"{name} must be a vector (n x 1); got shape {M.shape}")
     if n is not None and M.shape[0] != n:
-        raise ValueError(f"{name} must have {n} components (as many as x); got {M.shape[0]}")
+        raise ValueError(
+            f"{name} must have {n} components (as many as x); got {M.shape[0]}"
+        )
     return M
 
 
-def lie_derivative(h: sp.Expr, f: Sequence[sp.Expr] | sp.Matrix, x: Sequence[sp.Symbol]) -> sp.Expr:
-    """``L_f h = (∂h/∂x) f``, the derivative of the scalar h(x) along the field f(x), simplified.
+def lie_derivative(
+    h: sp.Expr, f: Sequence[sp.Expr] | sp.Matrix, x: Sequence[sp.Symbol]
+) -> sp.Expr:
+    """``L_f h = (∂h/∂x) f``, the derivative of the scalar h(x) along the field f(x),
+    simplified.
 
     Parameters
     ----------
@@ -59,11 +64,17 @@ def lie_derivative(h: sp.Expr, f: Sequence[sp.Expr] | sp.Matrix, x: Sequence[sp.
     X = _as_column("x", x)
     F = _as_column("f", f, X.shape[0])
     if isinstance(h, sp.MatrixBase):
-        raise ValueError(f"h must be a scalar expression; got a matrix of shape {h.shape}")
+        raise ValueError(
+            f"h must be a scalar expression; got a matrix of shape {h.shape}"
+        )
     return sp.simplify((sp.Matrix([h]).jacobian(X) * F)[0])
 
 
-def lie_bracket(f: Sequence[sp.Expr] | sp.Matrix, g: Sequence[sp.Expr] | sp.Matrix, x: Sequence[sp.Symbol]) -> sp.Matrix:
+def lie_bracket(
+    f: Sequence[sp.Expr] | sp.Matrix,
+    g: Sequence[sp.Expr] | sp.Matrix,
+    x: Sequence[sp.Symbol],
+) -> sp.Matrix:
     """``[f, g] = (∂g/∂x) f − (∂f/∂x) g`` (the Khalil/Isidori convention), simplified.
 
     Returns
@@ -76,8 +87,13 @@ def lie_bracket(f: Sequence[sp.Expr] | sp.Matrix, g: Sequence[sp.Expr] | sp.Matr
     return sp.simplify(G.jacobian(X) * F - F.jacobian(X) * G)
 
 
-def jq_conditions(V: sp.Expr, f0: Sequence[sp.Expr] | sp.Matrix, g: Sequence[sp.Expr] | sp.Matrix,
-                  x: Sequence[sp.Symbol], n: int) -> list[sp.Expr]:
+def jq_conditions(
+    V: sp.Expr,
+    f0: Sequence[sp.Expr] | sp.Matrix,
+    g: Sequence[sp.Expr] | sp.Matrix,
+    x: Sequence[sp.Symbol],
+    n: int,
+) -> list[sp.Expr]:
     """The Jurdjevic–Quinn functions ``[L_g V, L_f0 L_g V, ..., L_f0^(n-1) L_g V]``.
 
     With ``L_f0 V ≡ 0`` and the damping feedback ``u = −α L_g V``, LaSalle's

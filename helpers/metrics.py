@@ -247,9 +247,7 @@ def _finite_scalar(name: str, value: Any) -> float:
     """``value`` as a finite float, or a StepMetricsError naming ``name``."""
     arr = np.asarray(value)
     if arr.ndim != 0 or arr.dtype.kind not in "iuf":
-        raise StepMetricsError(
-            f"{name} must be a finite real number; got {value!r}"
-        )
+        raise StepMetricsError(f"{name} must be a finite real number; got {value!r}")
     x = float(arr)
     if not math.isfinite(x):
         raise StepMetricsError(f"{name} must be a finite real number; got {x!r}")
@@ -260,8 +258,9 @@ def _count_nonfinite(arr: NDArray[np.float64]) -> int:
     return int(np.count_nonzero(~np.isfinite(arr)))
 
 
-def _first_upcrossing(t: NDArray[np.float64], e: NDArray[np.float64],
-                      level: float) -> float:
+def _first_upcrossing(
+    t: NDArray[np.float64], e: NDArray[np.float64], level: float
+) -> float:
     """First time the linear interpolant of ``e`` (with ``e[0] < level``)
     reaches ``level``; nan if it never does."""
     hits = np.flatnonzero(e >= level)
@@ -270,8 +269,9 @@ def _first_upcrossing(t: NDArray[np.float64], e: NDArray[np.float64],
     return _crossing(t, e, int(hits[0]) - 1, level)
 
 
-def _crossing(t: NDArray[np.float64], e: NDArray[np.float64], k: int,
-              level: float) -> float:
+def _crossing(
+    t: NDArray[np.float64], e: NDArray[np.float64], k: int, level: float
+) -> float:
     """Time in ``[t[k], t[k+1]]`` where the linear interpolant of ``e``
     equals ``level``; ``level`` lies between ``e[k]`` and ``e[k+1]``,
     which differ."""

@@ -88,7 +88,8 @@ def pendulum(
 
 
 def pendulum_energy(x: np.ndarray, params: PendulumParams) -> np.ndarray:
-    """Mechanical energy ``½ m l² θ'² + m g l cos θ`` (J); constant when b = 0 and u = 0."""
+    """Mechanical energy ``½ m l² θ'² + m g l cos θ`` (J); constant when b = 0 and u =
+    0."""
     x = np.asarray(x, dtype=float)
     p = params
     return 0.5 * p.inertia * x[..., 1] ** 2 + p.m * p.g * p.l * np.cos(x[..., 0])

@@ -1,4 +1,5 @@
-"""Phase-plane tools for planar systems: vector fields on a grid, portraits, equilibrium types.
+"""Phase-plane tools for planar systems: vector fields on a grid, portraits, equilibrium
+types.
 
 Planar right-hand sides follow the integrators' convention ``f(t, x)`` with
 ``x`` of shape ``(2,)`` or a batch ``(m, 2)``; here ``f`` is always evaluated on
@@ -20,7 +21,13 @@ import numpy as np
 
 from ._validation import DimensionError, as_finite_array
 
-__all__ = ["VectorField", "vector_field", "plot_vector_field", "classify_equilibrium", "lambdify_field"]
+__all__ = [
+    "VectorField",
+    "vector_field",
+    "plot_vector_field",
+    "classify_equilibrium",
+    "lambdify_field",
+]
 
 
 @dataclass(frozen=True)
@@ -60,7 +67,8 @@ def vector_field(
     n: int | tuple[int, int] = 25,
     t: float = 0.0,
 ) -> VectorField:
-    """Evaluate a planar ``f(t, x)`` on an ``n x n`` grid over ``xlim x ylim``, in one batched call.
+    """Evaluate a planar ``f(t, x)`` on an ``n x n`` grid over ``xlim x ylim``, in one
+    batched call.
 
     Parameters
     ----------
@@ -84,12 +92,17 @@ def vector_field(
     n1, n2 = (n, n) if np.isscalar(n) else tuple(n)
     if int(n1) != n1 or int(n2) != n2 or n1 < 2 or n2 < 2:
         raise ValueError(f"n must be an integer >= 2 or a pair of them; got {n!r}")
-    X1, X2 = np.meshgrid(np.linspace(x_lo, x_hi, int(n1)), np.linspace(y_lo, y_hi, int(n2)))
+    X1, X2 = np.meshgrid(
+        np.linspace(x_lo, x_hi, int(n1)), np.linspace(y_lo, y_hi, int(n2))
+    )
     pts = np.column_stack([X1.ravel(), X2.ravel()])
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         F = np.asarray(f(t, pts), dtype=float)
     if F.shape != pts.shape:
-        raise DimensionError(f"f(t, x) must return shape {pts.shape} for a batch of grid points; got {F.shape}")
+        raise DimensionError(
+            f"f(t, x) must return shape {pts.shape} for a batch of grid points; got"
+            f" {F.shape}"
+        )
     F = np.where(np.isfinite(F), F, np.nan)
     return VectorField(X1, X2, F[:, 0].reshape(X1.shape), F[:, 1].reshape(X1.shape))
 
@@ -106,7 +119,8 @@ def plot_vector_field(
     color: str = "0.55",
     **kwargs: Any,
 ) -> VectorField:
-    """Draw a planar vector field on ``ax`` as streamlines or arrows; return the sampled field.
+    """Draw a planar vector field on ``ax`` as streamlines or arrows; return the sampled
+    field.
 
     Parameters
     ----------
@@ -127,16 +141,45 @@ def plot_vector_field(
         raise ValueError(f"kind must be 'stream' or 'quiver'; got {kind!r}")
     vf = vector_field(f, xlim, ylim, n)
     if kind == "stream":
-        ax.streamplot(vf.x1, vf.x2, vf.f1, vf.f2, color=color, linewidth=0.8, density=1.2, arrowsize=0.9, **kwargs)
+        ax.streamplot(
+            vf.x1,
+            vf.x2,
+            vf.f1,
+            vf.f2,
+            color=color,
+            linewidth=0.8,
+            density=1.2,
+            arrowsize=0.9,
+            **kwargs,
+        )
     else:
         if normalize:
             s = vf.speed
             with np.errstate(invalid="ignore", divide="ignore"):
                 u, v = vf.f1 / s, vf.f2 / s
-            q = ax.quiver(vf.x1, vf.x2, u, v, np.log10(s + 1e-12), cmap="viridis", angles="xy", pivot="mid", **kwargs)
+            q = ax.quiver(
+                vf.x1,
+                vf.x2,
+                u,
+                v,
+                np.log10(s + 1e-12),
+                cmap="viridis",
+                angles="xy",
+                pivot="mid",
+                **kwargs,
+            )
             ax.figure.colorbar(q, ax=ax, label=r"$\log_{10}|f|$")
         else:
-            ax.quiver(vf.x1, vf.x2, vf.f1, vf.f2, color=color, angles="xy", pivot="mid", **kwargs)
+            ax.quiver(
+                vf.x1,
+                vf.x2,
+                vf.f1,
+                vf.f2,
+                color=color,
+                angles="xy",
+                pivot="mid",
+                **kwargs,
+            )
     ax.set_xlim(*_check_lim("xlim", xlim))
     ax.set_ylim(*_check_lim("ylim", ylim))
     return vf
@@ -181,8 +224,11 @@ def classify_equilibrium(J: Any, tol: float = 1e-9) -> str:
     return "stable node" if re[0] < 0 else "unstable node"
 
 
-def lambdify_field(f_sym: Any, x: Sequence[Any]) -> Callable[[float, np.ndarray], np.ndarray]:
-    """Turn a sympy vector field ``f(x)`` into a batched numpy ``f(t, x)`` for the integrators.
+def lambdify_field(
+    f_sym: Any, x: Sequence[Any]
+) -> Callable[[float, np.ndarray], np.ndarray]:
+    """Turn a sympy vector field ``f(x)`` into a batched numpy ``f(t, x)`` for the
+    integrators.
 
     Parameters
     ----------
@@ -209,15 +255,26 @@ def lambdify_field(f_sym: Any, x: Sequence[Any]) -> Callable[[float, np.ndarray]
     comps = list(sp.Matrix(f_sym))
     syms = list(x)
     if len(comps) != len(syms):
-        raise ValueError(f"f_sym must have one component per symbol in x ({len(syms)}); got {len(comps)}")
+        raise ValueError(
+            f"f_sym must have one component per symbol in x ({len(syms)}); got"
+            f" {len(comps)}"
+        )
     num = sp.lambdify(syms, comps, "numpy")
     n = len(syms)
 
     def f(t: float, state: np.ndarray) -> np.ndarray:
         state = np.asarray(state, dtype=float)
         if state.shape[-1:] != (n,):
-            raise DimensionError(f"x must have shape ({n},) or (m, {n}); got {state.shape}")
+            raise DimensionError(
+                f"x must have shape ({n},) or (m, {n}); got {state.shape}"
+            )
         cols = num(*(state[..., i] for i in range(n)))
-        return np.stack([np.broadcast_to(np.asarray(c, dtype=float), state.shape[:-1]) for c in cols], axis=-1)
+        return np.stack(
+            [
+                np.broadcast_to(np.asarray(c, dtype=float), state.shape[:-1])
+                for c in cols
+            ],
+            axis=-1,
+        )
 
     return f

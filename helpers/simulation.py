@@ -33,7 +33,8 @@ def closed_loop(
     law: Callable[[float, np.ndarray], np.ndarray | float],
     params: object,
 ) -> Callable[[float, np.ndarray], np.ndarray]:
-    """``f(t, x) = plant(t, x, law(t, x), params)``: a closed loop for the integrators."""
+    """``f(t, x) = plant(t, x, law(t, x), params)``: a closed loop for the
+    integrators."""
 
     def f(t: float, x: np.ndarray) -> np.ndarray:
         return plant(t, x, law(t, x), params)
@@ -42,7 +43,8 @@ def closed_loop(
 
 
 def breakpoints_of(source: object) -> tuple[float, ...]:
-    """The ``breakpoints`` attribute of a time-dependent input (s, where it jumps), or ().
+    """The ``breakpoints`` attribute of a time-dependent input (s, where it jumps), or
+    ().
 
     Examples
     --------

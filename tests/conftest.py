@@ -4,7 +4,6 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
-
 from problems import RNG_SEED  # noqa: E402
 
 

@@ -8,8 +8,8 @@ running the code under test.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 import scipy.linalg as sla
@@ -27,7 +27,9 @@ class ODEProblem:
     jac: Callable[[float, np.ndarray], np.ndarray] | None = None
 
 
-def linear_problem(A: np.ndarray, x0: np.ndarray, t_end: float, name: str) -> ODEProblem:
+def linear_problem(
+    A: np.ndarray, x0: np.ndarray, t_end: float, name: str
+) -> ODEProblem:
     A = np.asarray(A, float)
 
     def f(t, x):
@@ -43,7 +45,9 @@ def linear_problem(A: np.ndarray, x0: np.ndarray, t_end: float, name: str) -> OD
 
 
 # A lightly damped oscillator: smooth, non-stiff, exact solution by expm.
-OSCILLATOR = linear_problem([[0.0, 1.0], [-4.0, -0.4]], np.array([1.0, 0.0]), 3.0, "oscillator")
+OSCILLATOR = linear_problem(
+    [[0.0, 1.0], [-4.0, -0.4]], np.array([1.0, 0.0]), 3.0, "oscillator"
+)
 
 
 def _logistic_f(t, x):
@@ -60,7 +64,9 @@ def _logistic_jac(t, x):
 
 
 # A nonlinear scalar problem with a closed-form solution.
-LOGISTIC = ODEProblem("logistic", _logistic_f, np.array([0.1]), 4.0, _logistic_exact, _logistic_jac)
+LOGISTIC = ODEProblem(
+    "logistic", _logistic_f, np.array([0.1]), 4.0, _logistic_exact, _logistic_jac
+)
 
 
 def _tdep_f(t, x):
@@ -72,11 +78,19 @@ def _tdep_exact(t):
 
 
 # A time-dependent right-hand side: catches stage times c_i h placed wrongly.
-TIME_DEPENDENT = ODEProblem("time-dependent", _tdep_f, np.array([1.0]), 3.0, _tdep_exact,
-                            lambda t, x: np.cos(t) * np.ones(x.shape + (1,)))
+TIME_DEPENDENT = ODEProblem(
+    "time-dependent",
+    _tdep_f,
+    np.array([1.0]),
+    3.0,
+    _tdep_exact,
+    lambda t, x: np.cos(t) * np.ones(x.shape + (1,)),
+)
 
 # Stiff linear problem: eigenvalues -1 and -1000.
-STIFF = linear_problem([[-1.0, 0.0], [0.0, -1000.0]], np.array([1.0, 1.0]), 1.0, "stiff")
+STIFF = linear_problem(
+    [[-1.0, 0.0], [0.0, -1000.0]], np.array([1.0, 1.0]), 1.0, "stiff"
+)
 
 ODE_PROBLEMS = [OSCILLATOR, LOGISTIC, TIME_DEPENDENT]
 
@@ -85,14 +99,15 @@ ODE_PROBLEMS = [OSCILLATOR, LOGISTIC, TIME_DEPENDENT]
 # State-feedback plants with a Riccati reference
 # ---------------------------------------------------------------------------
 
+
 @dataclass(frozen=True)
 class Plant:
     name: str
     A: np.ndarray
     B1: np.ndarray  # control
     B2: np.ndarray  # disturbance
-    C: np.ndarray   # performance output, state part (z = [C x; D u])
-    D: np.ndarray   # performance output, input part, with C.T @ D == 0 and D.T @ D > 0
+    C: np.ndarray  # performance output, state part (z = [C x; D u])
+    D: np.ndarray  # performance output, input part, with C.T @ D == 0 and D.T @ D > 0
 
 
 def _perf(Cx: np.ndarray, rho: float, nu: int) -> tuple[np.ndarray, np.ndarray]:
@@ -105,7 +120,8 @@ def _perf(Cx: np.ndarray, rho: float, nu: int) -> tuple[np.ndarray, np.ndarray]:
 def make_plants() -> list[Plant]:
     rng = np.random.default_rng(RNG_SEED)
     plants = []
-    # 1. Double integrator (force input, force disturbance): unstable open loop, eigenvalues on the axis.
+    # 1. Double integrator (force input, force disturbance): unstable open loop,
+    # eigenvalues on the axis.
     A = np.array([[0.0, 1.0], [0.0, 0.0]])
     B = np.array([[0.0], [1.0]])
     C, D = _perf(np.eye(2), 1.0, 1)
@@ -126,7 +142,8 @@ def make_plants() -> list[Plant]:
 
 
 def h2_optimum(p: Plant) -> tuple[float, np.ndarray]:
-    """Optimal H2 norm and gain by the control Riccati equation (C'D = 0, D'D = R > 0)."""
+    """Optimal H2 norm and gain by the control Riccati equation (C'D = 0, D'D = R >
+    0)."""
     Q = p.C.T @ p.C
     R = p.D.T @ p.D
     P = sla.solve_continuous_are(p.A, p.B1, Q, R)
@@ -161,7 +178,9 @@ def hinf_riccati_feasible(p: Plant, gamma: float) -> bool:
     return bool(np.linalg.eigvalsh(P).min() > -1e-9 * max(1.0, np.abs(P).max()))
 
 
-def hinf_optimum(p: Plant, lo: float = 1e-6, hi: float = 1e4, rtol: float = 1e-7) -> float:
+def hinf_optimum(
+    p: Plant, lo: float = 1e-6, hi: float = 1e4, rtol: float = 1e-7
+) -> float:
     """Optimal state-feedback H-infinity level by bisection on the Riccati test."""
     if not hinf_riccati_feasible(p, hi):
         raise ValueError("upper bracket infeasible")
@@ -181,7 +200,8 @@ def h2_norm(A, B, C) -> float:
 
 
 def hamiltonian_has_axis_eig(A, B, C, D, gamma: float) -> bool:
-    """True iff the H-infinity Hamiltonian at level gamma has an imaginary-axis eigenvalue.
+    """True iff the H-infinity Hamiltonian at level gamma has an imaginary-axis
+    eigenvalue.
 
     For A Hurwitz and gamma > sigma_max(D): ||C (sI - A)^-1 B + D||_inf < gamma
     iff the Hamiltonian has no eigenvalue on the imaginary axis
@@ -190,16 +210,22 @@ def hamiltonian_has_axis_eig(A, B, C, D, gamma: float) -> bool:
     R = gamma**2 * np.eye(D.shape[1]) - D.T @ D
     Ri = np.linalg.inv(R)
     Ah = A + B @ Ri @ D.T @ C
-    H = np.block([[Ah, B @ Ri @ B.T], [-C.T @ (np.eye(C.shape[0]) + D @ Ri @ D.T) @ C, -Ah.T]])
+    H = np.block(
+        [[Ah, B @ Ri @ B.T], [-C.T @ (np.eye(C.shape[0]) + D @ Ri @ D.T) @ C, -Ah.T]]
+    )
     ev = np.linalg.eigvals(H)
     return bool(np.any(np.abs(ev.real) < 1e-8 * max(1.0, np.abs(ev).max())))
 
 
 def hinf_sweep(A, B, C, D, w=None) -> float:
-    """Largest singular value of the frequency response on a grid: a lower bound of the H-inf norm."""
+    """Largest singular value of the frequency response on a grid: a lower bound of the
+    H-inf norm."""
     if w is None:
         w = np.concatenate([[0.0], np.logspace(-3, 4, 3000)])
     n = A.shape[0]
     return max(
-        np.linalg.svd(C @ np.linalg.solve(1j * wi * np.eye(n) - A, B) + D, compute_uv=False)[0] for wi in w
+        np.linalg.svd(
+            C @ np.linalg.solve(1j * wi * np.eye(n) - A, B) + D, compute_uv=False
+        )[0]
+        for wi in w
     )

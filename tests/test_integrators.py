@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from problems import ODE_PROBLEMS, OSCILLATOR, STIFF
 
 from helpers.integrators import (
     METHODS,
@@ -13,7 +14,6 @@ from helpers.integrators import (
     implicit_euler,
     rk4,
 )
-from problems import ODE_PROBLEMS, OSCILLATOR, STIFF
 
 SOLVERS = {
     "euler": (euler, 1),
@@ -40,7 +40,9 @@ def test_empirical_order(name, prob):
     solver, order = SOLVERS[name]
     steps = [40, 80, 160, 320] if order == 4 else [200, 400, 800, 1600]
     p = _order(solver, prob, steps)
-    assert abs(p - order) < 0.15, f"{name} on {prob.name}: empirical order {p:.3f}, expected {order}"
+    assert abs(p - order) < 0.15, (
+        f"{name} on {prob.name}: empirical order {p:.3f}, expected {order}"
+    )
 
 
 @pytest.mark.parametrize("tab", list(METHODS.values()), ids=lambda m: m.name)
@@ -49,7 +51,9 @@ def test_tableau_invariants_and_order(tab):
     assert np.allclose(tab.A.sum(axis=1), tab.c)
     steps = [40, 80, 160, 320] if tab.order >= 3 else [200, 400, 800, 1600]
     p = _order(lambda f, x0, t: explicit_rk(f, x0, t, tab), OSCILLATOR, steps)
-    assert abs(p - tab.order) < 0.15, f"{tab.name}: empirical order {p:.3f}, expected {tab.order}"
+    assert abs(p - tab.order) < 0.15, (
+        f"{tab.name}: empirical order {p:.3f}, expected {tab.order}"
+    )
 
 
 def test_rk4_matches_one_hand_step():
@@ -70,13 +74,18 @@ def test_implicit_euler_stable_where_explicit_diverges():
         with np.errstate(over="ignore", invalid="ignore"):
             euler(STIFF.f, STIFF.x0, np.linspace(0.0, 10.0, 1001))
     Xe = euler(STIFF.f, STIFF.x0, t)
-    assert np.abs(Xe[-1, 1]) > 1e10  # the fast mode is amplified by |1 - 10| = 9 per step
+    assert (
+        np.abs(Xe[-1, 1]) > 1e10
+    )  # the fast mode is amplified by |1 - 10| = 9 per step
     for jac in (STIFF.jac, None):
         Xi = implicit_euler(STIFF.f, STIFF.x0, t, jac=jac)
-        # fast mode: (1 + 1000 h)^-k, decays monotonically; slow mode: within first-order error
+        # fast mode: (1 + 1000 h)^-k, decays monotonically; slow mode: within first-
+        # order error
         assert np.all(np.diff(Xi[:, 1]) <= 0) and Xi[-1, 1] < 1e-10
         assert abs(Xi[-1, 0] - np.exp(-1.0)) < 0.01
-        assert Xi[-1, 0] == pytest.approx((1 / 1.01) ** 100, rel=1e-9)  # the scheme's own exact value
+        assert Xi[-1, 0] == pytest.approx(
+            (1 / 1.01) ** 100, rel=1e-9
+        )  # the scheme's own exact value
 
 
 @pytest.mark.parametrize("name", list(SOLVERS), ids=str)
@@ -88,7 +97,9 @@ def test_batch_equals_individual_runs(name, rng):
     assert X.shape == (51, 5, 2)
     assert np.array_equal(X[0], x0)
     for i in range(5):
-        np.testing.assert_allclose(X[:, i], solver(OSCILLATOR.f, x0[i], t), rtol=1e-12, atol=1e-14)
+        np.testing.assert_allclose(
+            X[:, i], solver(OSCILLATOR.f, x0[i], t), rtol=1e-12, atol=1e-14
+        )
 
 
 def test_batch_calls_f_once_per_stage():
@@ -106,7 +117,9 @@ def test_batch_calls_f_once_per_stage():
 def test_uneven_grid(name, rng):
     solver, order = SOLVERS[name]
     # a random uneven grid and its refinement by bisection: error drops by ~2^order
-    base = np.sort(np.concatenate([[0.0, OSCILLATOR.t_end], rng.uniform(0, OSCILLATOR.t_end, 60)]))
+    base = np.sort(
+        np.concatenate([[0.0, OSCILLATOR.t_end], rng.uniform(0, OSCILLATOR.t_end, 60)])
+    )
     fine = np.sort(np.concatenate([base, (base[1:] + base[:-1]) / 2]))
     errs = []
     for grid in (base, fine):
@@ -134,7 +147,9 @@ BAD_GRIDS = {
 }
 
 
-@pytest.mark.parametrize("solver", [euler, rk4, implicit_euler], ids=lambda s: s.__name__)
+@pytest.mark.parametrize(
+    "solver", [euler, rk4, implicit_euler], ids=lambda s: s.__name__
+)
 @pytest.mark.parametrize("case", list(BAD_GRIDS), ids=str)
 def test_bad_time_grid(solver, case):
     t, msg = BAD_GRIDS[case]
@@ -142,12 +157,16 @@ def test_bad_time_grid(solver, case):
         solver(lambda t, x: -x, [1.0], t)
 
 
-@pytest.mark.parametrize("solver", [euler, rk4, implicit_euler], ids=lambda s: s.__name__)
+@pytest.mark.parametrize(
+    "solver", [euler, rk4, implicit_euler], ids=lambda s: s.__name__
+)
 def test_bad_x0(solver):
     t = [0.0, 1.0]
     with pytest.raises(ValueError, match="x0 must be finite"):
         solver(lambda t, x: -x, [1.0, np.nan], t)
-    with pytest.raises(ValueError, match=r"x0 must have shape \(n,\) or a batch \(m, n\)"):
+    with pytest.raises(
+        ValueError, match=r"x0 must have shape \(n,\) or a batch \(m, n\)"
+    ):
         solver(lambda t, x: -x, np.ones((2, 2, 2)), t)
     with pytest.raises(ValueError, match=r"x0 must have shape"):
         solver(lambda t, x: -x, 1.0, t)
@@ -155,9 +174,14 @@ def test_bad_x0(solver):
         solver(lambda t, x: -x, ["a", "b"], t)
 
 
-@pytest.mark.parametrize("solver", [euler, rk4, implicit_euler], ids=lambda s: s.__name__)
+@pytest.mark.parametrize(
+    "solver", [euler, rk4, implicit_euler], ids=lambda s: s.__name__
+)
 def test_f_wrong_shape(solver):
-    with pytest.raises(ValueError, match=r"f\(t, x\) must return an array with the shape of x \(2,\); got \(3,\)"):
+    with pytest.raises(
+        ValueError,
+        match=r"f\(t, x\) must return an array with the shape of x \(2,\); got \(3,\)",
+    ):
         solver(lambda t, x: np.zeros(3), [1.0, 2.0], [0.0, 1.0])
     # a right-hand side that drops the batch dimension
     with pytest.raises(ValueError, match=r"shape of x \(4, 2\); got \(2,\)"):
@@ -169,7 +193,9 @@ def test_blow_up_names_the_step():
     t = np.linspace(0.0, 2.0, 201)
     with np.errstate(over="ignore", invalid="ignore"):
         for solver in (euler, rk4):
-            with pytest.raises(NonFiniteStateError, match=r"non-finite at step \d+ \(t = "):
+            with pytest.raises(
+                NonFiniteStateError, match=r"non-finite at step \d+ \(t = "
+            ):
                 solver(lambda t, x: x**2, [1.0], t)
 
 
@@ -181,7 +207,9 @@ def test_f_returning_nan_is_caught():
 def test_batch_blow_up_names_the_rows():
     x0 = np.array([[0.5], [1.0], [2.0]])
     with np.errstate(over="ignore", invalid="ignore"):
-        with pytest.raises(NonFiniteStateError, match=r"batch rows \[1, 2\]|batch rows \[2\]"):
+        with pytest.raises(
+            NonFiniteStateError, match=r"batch rows \[1, 2\]|batch rows \[2\]"
+        ):
             rk4(lambda t, x: x**2, x0, np.linspace(0, 1.2, 400))
 
 
@@ -208,20 +236,26 @@ def test_implicit_euler_options_checked():
 
 
 def test_implicit_euler_newton_failure_is_reported():
-    # x' = -x^3 with a huge step: Newton from x0 oscillates without converging in 2 iterations.
-    with pytest.raises(ConvergenceError, match=r"did not converge in 2 iterations at step 1"):
-        implicit_euler(lambda t, x: -x**3, [10.0], [0.0, 100.0], max_iter=2)
+    # x' = -x^3 with a huge step: Newton from x0 oscillates without converging in 2
+    # iterations.
+    with pytest.raises(
+        ConvergenceError, match=r"did not converge in 2 iterations at step 1"
+    ):
+        implicit_euler(lambda t, x: -(x**3), [10.0], [0.0, 100.0], max_iter=2)
 
 
 def test_implicit_euler_cube_root_branch_depends_on_guess():
-    # x' = cbrt(x), x(0) = 0: the implicit step x1 = h cbrt(x1) has roots 0 and +-h^(3/2).
+    # x' = cbrt(x), x(0) = 0: the implicit step x1 = h cbrt(x1) has roots 0 and
+    # +-h^(3/2).
     # From x0 = 0 Newton's residual is already 0: the scheme stays on the zero branch.
     h = 0.1
     t = np.arange(0.0, 1.0 + h / 2, h)
     X = implicit_euler(lambda t, x: np.cbrt(x), [0.0], t)
     assert np.all(X == 0.0)
-    # From a tiny start Newton leaves the zero branch, but d/dx cbrt is huge near 0 and the
-    # first Newton step overshoots: which non-trivial root it lands on is the solver's choice.
+    # From a tiny start Newton leaves the zero branch, but d/dx cbrt is huge near 0 and
+    # the
+    # first Newton step overshoots: which non-trivial root it lands on is the solver's
+    # choice.
     for x0, sign in ((1e-6, None), (0.05, 1.0), (-0.05, -1.0)):
         X = implicit_euler(lambda t, x: np.cbrt(x), [x0], t)
         res = X[1:, 0] - X[:-1, 0] - h * np.cbrt(X[1:, 0])

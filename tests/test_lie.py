@@ -18,13 +18,19 @@ def test_bracket_identity_for_an_arbitrary_function():
     h = sp.Function("h")(x, y)
     br = lie_bracket(f0, f1, X)
     lhs = lie_derivative(h, br, X)
-    rhs = lie_derivative(lie_derivative(h, f1, X), f0, X) - lie_derivative(lie_derivative(h, f0, X), f1, X)
+    rhs = lie_derivative(lie_derivative(h, f1, X), f0, X) - lie_derivative(
+        lie_derivative(h, f0, X), f1, X
+    )
     assert sp.simplify(lhs - rhs) == 0
 
 
 def test_lotka_volterra_values_and_antisymmetry():
-    assert sp.simplify(lie_bracket(f0, f1, X) - sp.Matrix([y - 1, -y])) == sp.zeros(2, 1)
-    assert sp.simplify(lie_bracket(f0, f1, X) + lie_bracket(f1, f0, X)) == sp.zeros(2, 1)
+    assert sp.simplify(lie_bracket(f0, f1, X) - sp.Matrix([y - 1, -y])) == sp.zeros(
+        2, 1
+    )
+    assert sp.simplify(lie_bracket(f0, f1, X) + lie_bracket(f1, f0, X)) == sp.zeros(
+        2, 1
+    )
     V = x - sp.log(x) - 1 + y - sp.log(y) - 1
     assert lie_derivative(V, f0, X) == 0
     c = jq_conditions(V, f0, f1, X, 2)

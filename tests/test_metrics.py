@@ -40,8 +40,9 @@ def second_order(t: np.ndarray | float, zeta: float, wn: float) -> np.ndarray:
     return 1.0 - np.exp(-sigma * t) * (np.cos(wd * t) + sigma / wd * np.sin(wd * t))
 
 
-def second_order_expected(zeta: float, wn: float, t_end: float,
-                          band: float = 0.02) -> dict[str, float]:
+def second_order_expected(
+    zeta: float, wn: float, t_end: float, band: float = 0.02
+) -> dict[str, float]:
     """Metrics of `second_order` found independently of `step_metrics`.
 
     Rise time: s' > 0 on (0, pi/wd), so s is increasing there and goes
@@ -110,8 +111,9 @@ def second_order_grid(zeta: float, wn: float) -> np.ndarray:
     return np.linspace(0.0, 10.0 / (zeta * wn), 200_001)
 
 
-def assert_metrics(m: StepMetrics, expected: dict[str, float], *,
-                   time_tol: float, pct_tol: float) -> None:
+def assert_metrics(
+    m: StepMetrics, expected: dict[str, float], *, time_tol: float, pct_tol: float
+) -> None:
     for key in KEYS:
         tol = time_tol if key.endswith("_time") else pct_tol
         want = expected[key]
@@ -131,8 +133,9 @@ def test_first_order(tau: float) -> None:
     # h = 10 tau / 1e5 = 1e-4 tau; crossing error <= h^2/(8 tau) ~ 1e-9 tau.
     t = np.linspace(0.0, 10.0 * tau, 100_001)
     m = step_metrics(t, first_order(t, tau), reference=1.0)
-    assert_metrics(m, first_order_expected(tau, t[-1]),
-                   time_tol=1e-7 * tau, pct_tol=1e-9)
+    assert_metrics(
+        m, first_order_expected(tau, t[-1]), time_tol=1e-7 * tau, pct_tol=1e-9
+    )
 
 
 @pytest.mark.parametrize("band", [0.01, 0.02, 0.05], ids=lambda v: f"band={v}")
@@ -148,8 +151,9 @@ def test_first_order_band(band: float) -> None:
 def test_second_order_underdamped(zeta: float, wn: float) -> None:
     t = second_order_grid(zeta, wn)
     m = step_metrics(t, second_order(t, zeta, wn), reference=1.0)
-    assert_metrics(m, second_order_expected(zeta, wn, t[-1]),
-                   time_tol=1e-6, pct_tol=1e-5)
+    assert_metrics(
+        m, second_order_expected(zeta, wn, t[-1]), time_tol=1e-6, pct_tol=1e-5
+    )
 
 
 # y = y0 + (r - y0) s(t): the same normalised shape for any start and
@@ -178,13 +182,15 @@ def test_scaled_and_negative_steps_second_order(y0: float, ref: float) -> None:
     t = second_order_grid(zeta, wn)
     y = y0 + (ref - y0) * second_order(t, zeta, wn)
     m = step_metrics(t, y, ref)
-    assert_metrics(m, second_order_expected(zeta, wn, t[-1]),
-                   time_tol=1e-6, pct_tol=1e-5)
+    assert_metrics(
+        m, second_order_expected(zeta, wn, t[-1]), time_tol=1e-6, pct_tol=1e-5
+    )
 
 
 @pytest.mark.parametrize("before", ["constant", "ignored junk"])
-@pytest.mark.parametrize(("y0", "ref"), [pytest.param(0.0, 1.0, id="up"),
-                                         pytest.param(2.0, 1.0, id="down")])
+@pytest.mark.parametrize(
+    ("y0", "ref"), [pytest.param(0.0, 1.0, id="up"), pytest.param(2.0, 1.0, id="down")]
+)
 def test_delayed_step(before: str, y0: float, ref: float) -> None:
     """Step at t_step = 2.5 on a grid point; the response is shifted by
     t_step, so the metrics are those of the unshifted response (times are
@@ -201,8 +207,9 @@ def test_delayed_step(before: str, y0: float, ref: float) -> None:
         y_pre = y0 + (ref - y0) * 3.0 * np.sin(5.0 * t_pre)
     y = np.concatenate((y_pre, y0 + (ref - y0) * second_order(s_grid, zeta, wn)))
     m = step_metrics(t, y, ref, t_step)
-    assert_metrics(m, second_order_expected(zeta, wn, s_grid[-1]),
-                   time_tol=1e-6, pct_tol=1e-5)
+    assert_metrics(
+        m, second_order_expected(zeta, wn, s_grid[-1]), time_tol=1e-6, pct_tol=1e-5
+    )
 
 
 # Piecewise-linear response, everything by hand:
@@ -248,8 +255,9 @@ def test_steady_state_error(c: float) -> None:
     y_end = c * (1.0 - math.exp(-t[-1] / tau))
     expected = {
         "rise_time": tau * math.log((c - 0.1) / (c - 0.9)) if c > 0.9 else math.nan,
-        "settling_time": (tau * math.log(c / (c - 0.98))
-                          if abs(c - 1.0) < 0.02 else math.nan),
+        "settling_time": (
+            tau * math.log(c / (c - 0.98)) if abs(c - 1.0) < 0.02 else math.nan
+        ),
         "overshoot": max(0.0, 100.0 * (y_end - 1.0)),
         "steady_state_error": 100.0 * (1.0 - y_end),
     }
@@ -262,10 +270,12 @@ def test_steady_state_error(c: float) -> None:
 # Responses still outside the 2 % band at the last sample: settling is nan.
 NEVER_SETTLES: list = [
     pytest.param(lambda t: 1.0 - np.cos(2.0 * t), id="undamped oscillation"),
-    pytest.param(lambda t: 1.0 - np.exp(0.05 * t) * np.cos(2.0 * t),
-                 id="growing oscillation"),
-    pytest.param(lambda t: first_order(t, 1.0) + 1e-3 * t**2,
-                 id="settles then drifts out"),
+    pytest.param(
+        lambda t: 1.0 - np.exp(0.05 * t) * np.cos(2.0 * t), id="growing oscillation"
+    ),
+    pytest.param(
+        lambda t: first_order(t, 1.0) + 1e-3 * t**2, id="settles then drifts out"
+    ),
 ]
 
 
@@ -283,7 +293,8 @@ def test_undamped_oscillation_other_metrics() -> None:
     t = np.linspace(0.0, 20.0, 200_001)
     m = step_metrics(t, 1.0 - np.cos(w * t), 1.0)
     assert m["rise_time"] == pytest.approx(
-        (math.acos(0.1) - math.acos(0.9)) / w, abs=1e-7)
+        (math.acos(0.1) - math.acos(0.9)) / w, abs=1e-7
+    )
     assert m["overshoot"] == pytest.approx(100.0, abs=1e-5)
 
 
@@ -327,44 +338,85 @@ def _with_nan(a: np.ndarray, value: float = math.nan) -> np.ndarray:
 
 BAD_INPUTS = [
     # t
-    pytest.param({"t": T_OK.reshape(51, 1), "y": Y_OK.reshape(51, 1)},
-                 r"^t must be 1-D.*got shape \(51, 1\)", id="t 2-D"),
-    pytest.param({"t": [0.0], "y": [0.0]}, r"^t must be 1-D with at least 2",
-                 id="t one point"),
+    pytest.param(
+        {"t": T_OK.reshape(51, 1), "y": Y_OK.reshape(51, 1)},
+        r"^t must be 1-D.*got shape \(51, 1\)",
+        id="t 2-D",
+    ),
+    pytest.param(
+        {"t": [0.0], "y": [0.0]}, r"^t must be 1-D with at least 2", id="t one point"
+    ),
     pytest.param({"t": [], "y": []}, r"^t must be 1-D with at least 2", id="t empty"),
     pytest.param({"t": 3.0, "y": 1.0}, r"^t must be 1-D", id="t scalar"),
-    pytest.param({"t": np.r_[T_OK[:10], T_OK[9:50]]}, r"^t must be strictly increasing",
-                 id="t repeated sample"),
-    pytest.param({"t": T_OK[::-1]}, r"^t must be strictly increasing", id="t decreasing"),
+    pytest.param(
+        {"t": np.r_[T_OK[:10], T_OK[9:50]]},
+        r"^t must be strictly increasing",
+        id="t repeated sample",
+    ),
+    pytest.param(
+        {"t": T_OK[::-1]}, r"^t must be strictly increasing", id="t decreasing"
+    ),
     pytest.param({"t": _with_nan(T_OK)}, r"^t must be finite", id="t nan"),
     pytest.param({"t": _with_nan(T_OK, math.inf)}, r"^t must be finite", id="t inf"),
-    pytest.param({"t": ["a"] * 51}, r"^t must be an array of real numbers", id="t strings"),
-    pytest.param({"t": [[0.0, 1.0], [2.0]]}, r"^t must be an array of real", id="t ragged"),
+    pytest.param(
+        {"t": ["a"] * 51}, r"^t must be an array of real numbers", id="t strings"
+    ),
+    pytest.param(
+        {"t": [[0.0, 1.0], [2.0]]}, r"^t must be an array of real", id="t ragged"
+    ),
     # y
-    pytest.param({"y": Y_OK[:-1]}, r"^y must have the shape of t, \(51,\); got shape \(50,\)",
-                 id="y too short"),
-    pytest.param({"y": Y_OK.reshape(51, 1)}, r"^y must have the shape of t", id="y 2-D"),
+    pytest.param(
+        {"y": Y_OK[:-1]},
+        r"^y must have the shape of t, \(51,\); got shape \(50,\)",
+        id="y too short",
+    ),
+    pytest.param(
+        {"y": Y_OK.reshape(51, 1)}, r"^y must have the shape of t", id="y 2-D"
+    ),
     pytest.param({"y": 1.0}, r"^y must have the shape of t", id="y scalar"),
     pytest.param({"y": _with_nan(Y_OK)}, r"^y must be finite", id="y nan"),
     pytest.param({"y": _with_nan(Y_OK, -math.inf)}, r"^y must be finite", id="y -inf"),
-    pytest.param({"y": Y_OK + 1j}, r"^y must be an array of real numbers.*complex",
-                 id="y complex"),
+    pytest.param(
+        {"y": Y_OK + 1j},
+        r"^y must be an array of real numbers.*complex",
+        id="y complex",
+    ),
     # reference
-    pytest.param({"reference": math.nan}, r"^reference must be a finite real", id="reference nan"),
-    pytest.param({"reference": math.inf}, r"^reference must be a finite real", id="reference inf"),
-    pytest.param({"reference": [1.0, 2.0]}, r"^reference must be a finite real",
-                 id="reference array"),
-    pytest.param({"reference": "1"}, r"^reference must be a finite real", id="reference str"),
-    pytest.param({"reference": None}, r"^reference must be a finite real", id="reference None"),
-    pytest.param({"reference": 0.0}, r"^reference must differ from y\(t_step\)",
-                 id="zero step"),
+    pytest.param(
+        {"reference": math.nan}, r"^reference must be a finite real", id="reference nan"
+    ),
+    pytest.param(
+        {"reference": math.inf}, r"^reference must be a finite real", id="reference inf"
+    ),
+    pytest.param(
+        {"reference": [1.0, 2.0]},
+        r"^reference must be a finite real",
+        id="reference array",
+    ),
+    pytest.param(
+        {"reference": "1"}, r"^reference must be a finite real", id="reference str"
+    ),
+    pytest.param(
+        {"reference": None}, r"^reference must be a finite real", id="reference None"
+    ),
+    pytest.param(
+        {"reference": 0.0}, r"^reference must differ from y\(t_step\)", id="zero step"
+    ),
     # t_step
-    pytest.param({"t_step": -0.1}, r"^t_step must be in \[t\[0\], t\[-1\]\)",
-                 id="t_step before t[0]"),
-    pytest.param({"t_step": 5.0}, r"^t_step must be in \[t\[0\], t\[-1\]\).*got 5\.0",
-                 id="t_step == t[-1]"),
+    pytest.param(
+        {"t_step": -0.1},
+        r"^t_step must be in \[t\[0\], t\[-1\]\)",
+        id="t_step before t[0]",
+    ),
+    pytest.param(
+        {"t_step": 5.0},
+        r"^t_step must be in \[t\[0\], t\[-1\]\).*got 5\.0",
+        id="t_step == t[-1]",
+    ),
     pytest.param({"t_step": 7.0}, r"^t_step must be in", id="t_step after t[-1]"),
-    pytest.param({"t_step": math.nan}, r"^t_step must be a finite real", id="t_step nan"),
+    pytest.param(
+        {"t_step": math.nan}, r"^t_step must be a finite real", id="t_step nan"
+    ),
     # band
     pytest.param({"band": 0.0}, r"^band must be in \(0, 1\); got 0\.0", id="band 0"),
     pytest.param({"band": 1.0}, r"^band must be in \(0, 1\)", id="band 1"),

@@ -38,7 +38,9 @@ def test_vector_field_calls_f_once_with_the_batch():
 
 
 def test_singularities_become_nan():
-    vf = vector_field(lambda t, x: np.stack([1 / x[:, 0], x[:, 1]], axis=1), (-1, 1), (-1, 1), n=3)
+    vf = vector_field(
+        lambda t, x: np.stack([1 / x[:, 0], x[:, 1]], axis=1), (-1, 1), (-1, 1), n=3
+    )
     assert np.isnan(vf.f1[1, 1]) and np.isfinite(vf.f1[0, 0])
 
 
@@ -63,7 +65,9 @@ def test_classify_equilibrium(J, kind):
 def test_plot_vector_field_draws(tmp_path):
     fig, ax = plt.subplots()
     for kind in ("stream", "quiver"):
-        plot_vector_field(ax, lin([[0, 1], [-1, -0.2]]), (-2, 2), (-2, 2), kind=kind, n=9)
+        plot_vector_field(
+            ax, lin([[0, 1], [-1, -0.2]]), (-2, 2), (-2, 2), kind=kind, n=9
+        )
     assert ax.get_xlim() == (-2.0, 2.0)
     assert len(ax.collections) >= 2
     plt.close(fig)

@@ -45,7 +45,8 @@ def _terms(c: _Coef, q2, q3, xp):
 
 
 def _coriolis_times(e2, e3, h, w1, w2, w3, v1, v2, v3):
-    """The three entries of ``C(q, w) v`` (C from the Christoffel symbols, see phantom_coriolis)."""
+    """The three entries of ``C(q, w) v`` (C from the Christoffel symbols, see
+    phantom_coriolis)."""
     return (
         0.5 * (e2 * w2 + e3 * w3) * v1 + 0.5 * e2 * w1 * v2 + 0.5 * e3 * w1 * v3,
         -0.5 * e2 * w1 * v1 + h * w3 * v3,
@@ -54,13 +55,15 @@ def _coriolis_times(e2, e3, h, w1, w2, w3, v1, v2, v3):
 
 
 def _inertia_solve(c: _Coef, d11, d23, r1, r2, r3):
-    """``D⁻¹ r`` by the block structure of D: a division for joint 1, a 2×2 inverse for joints 2–3."""
+    """``D⁻¹ r`` by the block structure of D: a division for joint 1, a 2×2 inverse for
+    joints 2–3."""
     det = c.d22 * c.d33 - d23 * d23
     return r1 / d11, (c.d33 * r2 - d23 * r3) / det, (c.d22 * r3 - d23 * r2) / det
 
 
 def _split(name: str, arr: np.ndarray, n: int):
-    """(components, batched?): floats for one vector, arrays (last axis split off) for a batch."""
+    """(components, batched?): floats for one vector, arrays (last axis split off) for a
+    batch."""
     if arr.shape == (n,):
         return arr.tolist(), False
     if arr.ndim < 1 or arr.shape[-1] != n:
@@ -71,7 +74,8 @@ def _split(name: str, arr: np.ndarray, n: int):
 
 
 def _floats(z: object, n: int):
-    """``z.tolist()`` when z is already one float vector of length n (the fast path), else None."""
+    """``z.tolist()`` when z is already one float vector of length n (the fast path),
+    else None."""
     if type(z) is np.ndarray and z.shape == (n,) and z.dtype == np.float64:
         return z.tolist()
     return None
@@ -86,9 +90,11 @@ def _join(parts, batched: bool) -> np.ndarray:
 
 
 def phantom_inertia(q: object, params: PhantomParams) -> np.ndarray:
-    """Inertia matrix ``D(q)`` (symmetric positive definite; block diagonal, ``D12 = D13 = 0``).
+    """Inertia matrix ``D(q)`` (symmetric positive definite; block diagonal, ``D12 = D13
+    = 0``).
 
-    ``D11 = a0 + a2 cos 2q2 + a3 cos 2q3 + l1 K cos q2 sin q3``, ``D22``, ``D33`` constant,
+    ``D11 = a0 + a2 cos 2q2 + a3 cos 2q3 + l1 K cos q2 sin q3``, ``D22``, ``D33``
+    constant,
     ``D23 = -½ l1 K sin(q2 - q3)``, with ``K = l2 m_a + l3 m_c`` and the constants
     a0, a2, a3 of Çavuşoğlu et al. (2002).
 
@@ -217,7 +223,8 @@ def phantom_energy(x: object, params: PhantomParams) -> np.ndarray:
 def phantom_inverse_dynamics(
     q: object, dq: object, v: object, a: object, params: PhantomParams
 ) -> np.ndarray:
-    """``D(q) a + C(q, q') v + G(q)``: the torque of the model-based laws (Slotine–Li's ``Y_r Θ``).
+    """``D(q) a + C(q, q') v + G(q)``: the torque of the model-based laws (Slotine–Li's
+    ``Y_r Θ``).
 
     With ``v = q'`` and ``a = q''`` it is the inverse dynamics of the arm;
     with ``v = q'_r`` and ``a = q''_r`` (reference velocity and acceleration)
@@ -293,7 +300,8 @@ def phantom_inertia_solve(q: object, r: object, params: PhantomParams) -> np.nda
 
 
 def phantom(t: float, x: object, u: object, params: PhantomParams) -> np.ndarray:
-    """Plant ``x' = (q', D(q)⁻¹ [tau - C(q, q') q' - G(q) - b q'])`` with ``x = (q, q')``.
+    """Plant ``x' = (q', D(q)⁻¹ [tau - C(q, q') q' - G(q) - b q'])`` with ``x = (q,
+    q')``.
 
     Parameters
     ----------

@@ -222,7 +222,8 @@ def _vec(name: str, value: object, n: int = 3) -> np.ndarray:
 def phantom_fk(q: object, params: PhantomParams) -> np.ndarray:
     """Tip position ``p(q)`` in the base frame (origin at the tip for q = 0, y up).
 
-    ``x = s1 (l1 c2 + l2 s3)``, ``y = l2 - l2 c3 + l1 s2``, ``z = -l1 + c1 (l1 c2 + l2 s3)``.
+    ``x = s1 (l1 c2 + l2 s3)``, ``y = l2 - l2 c3 + l1 s2``, ``z = -l1 + c1 (l1 c2 + l2
+    s3)``.
 
     Parameters
     ----------
@@ -364,8 +365,10 @@ def phantom_ik(
             else ()
         )
         raise WorkspaceError(
-            f"p_tip{list(k) if k else ''} = {np.round(P[k], 4).tolist()} m is out of reach: its distance from the "
-            f"shoulder is {float(r[k]):.4f} m, the workspace is {abs(p.l1 - p.l2):.4f} m < r < l1 + l2 = {p.reach:.4f} m"
+            f"p_tip{list(k) if k else ''} = {np.round(P[k], 4).tolist()} m is out of"
+            " reach: its distance from the "
+            f"shoulder is {float(r[k]):.4f} m, the workspace is {abs(p.l1 - p.l2):.4f}"
+            f" m < r < l1 + l2 = {p.reach:.4f} m"
         )
     on_axis = Rh < margin
     if np.any(on_axis):
@@ -375,7 +378,8 @@ def phantom_ik(
             else ()
         )
         raise WorkspaceError(
-            f"p_tip{list(k) if k else ''} = {np.round(P[k], 4).tolist()} m lies on the base axis "
+            f"p_tip{list(k) if k else ''} = {np.round(P[k], 4).tolist()} m lies on the"
+            " base axis "
             "(x = 0, z = -l1): q1 is undefined there (a singularity of J)"
         )
     q1 = np.arctan2(x, z)

@@ -1,4 +1,5 @@
-"""Reference motions for the PHANToM arm: the rose of Ordaz-Oliver et al. and its joint-space image."""
+"""Reference motions for the PHANToM arm: the rose of Ordaz-Oliver et al. and its
+joint-space image."""
 
 from __future__ import annotations
 
@@ -41,7 +42,8 @@ class MotionReference:
 def rose_trajectory(
     t: object, r: float, n: int = 3, lam: float = 1.0, center: object = (0.0, 0.0, 0.0)
 ) -> MotionReference:
-    """The rose curve ``x = ρ cos φ + h``, ``y = ρ sin φ + y0``, ``z = z0``, ``ρ = r cos nφ``, ``φ = λ t``.
+    """The rose curve ``x = ρ cos φ + h``, ``y = ρ sin φ + y0``, ``z = z0``, ``ρ = r cos
+    nφ``, ``φ = λ t``.
 
     The curve of Ordaz-Oliver et al. (2008), eqs. (34)–(37), in the x–y plane of
     the base frame (for odd n: n petals traced every π/λ seconds), with its
@@ -103,7 +105,8 @@ def rose_trajectory(
 def phantom_joint_reference(
     task: MotionReference, params: PhantomParams
 ) -> MotionReference:
-    """Map a task-space reference to joint space: ``q = IK(p)``, ``q' = J⁻¹ p'``, ``q'' = J⁻¹ (p'' - J' q')``.
+    """Map a task-space reference to joint space: ``q = IK(p)``, ``q' = J⁻¹ p'``, ``q''
+    = J⁻¹ (p'' - J' q')``.
 
     Parameters
     ----------
@@ -119,7 +122,8 @@ def phantom_joint_reference(
     Raises
     ------
     WorkspaceError
-        A point is out of reach (from :func:`phantom_ik`) or J is numerically singular there.
+        A point is out of reach (from :func:`phantom_ik`) or J is numerically singular
+        there.
     """
     if not isinstance(task, MotionReference):
         raise TypeError(f"task must be a MotionReference; got {type(task).__name__}")
@@ -129,7 +133,8 @@ def phantom_joint_reference(
     if np.any(cond > 1e8):
         k = int(np.argmax(cond))
         raise WorkspaceError(
-            f"the Jacobian is singular at task.pos[{k}] (condition number {cond.flat[k]:.3g})"
+            f"the Jacobian is singular at task.pos[{k}] (condition number"
+            f" {cond.flat[k]:.3g})"
         )
     dq = np.linalg.solve(J, _vec("task.vel", task.vel)[..., None])[..., 0]
     Jd = phantom_jacobian_dot(q, dq, params)

@@ -1,4 +1,5 @@
-"""The quadcopter in × configuration: model, design channels, scenarios, PID, simulation.
+"""The quadcopter in × configuration: model, design channels, scenarios, PID,
+simulation.
 
 One subpackage, one file per concern; every public name is importable from
 here (``from helpers.quadcopter import linearize_hover``, or
@@ -15,6 +16,7 @@ module              what it holds
 :mod:`.scenarios`   the gust scenarios of the source's §4.2
 :mod:`.simulation`  state feedback on the nonlinear model (gain schedules,
                     breakpoints, stacked plants and winds)
+:mod:`.response`    the simulated response both simulations return
 :mod:`.pid`         the cascaded PID of chapter 13
 :mod:`.metrics`     figures of merit of a simulated response
 ==================  ==========================================================
@@ -57,6 +59,7 @@ from .pid import (
     pid_law,
     simulate_pid,
 )
+from .response import ClosedLoopResponse
 from .rotors import (
     rotor_inputs,
     rotor_speed_limit,
@@ -70,11 +73,7 @@ from .scenarios import (
     GustScenario,
     gust_scenario,
 )
-from .simulation import (
-    ClosedLoopResponse,
-    GainSchedule,
-    simulate_state_feedback,
-)
+from .simulation import GainSchedule, simulate_state_feedback
 
 __all__ = [
     "QuadParams",

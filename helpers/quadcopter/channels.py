@@ -39,16 +39,19 @@ PERFORMANCE_OUTPUTS: tuple[str, ...] = (
     "u3",
     "u4",
 )
-"""Names of the 10 entries of the performance output z (each a variable divided by its tolerance)."""
+"""Names of the 10 entries of the performance output z (each a variable over its
+tolerance)."""
 
 
 _Z_STATES = (0, 2, 4, 6, 8, 10)  # x, y, z, phi, theta, psi in the state vector
 
 
 class PerformanceChannels(NamedTuple):
-    """The performance outputs of the LMI designs, in the notation of the source's (4.7).
+    """The performance outputs of the LMI designs, in the notation of the source's
+    (4.7).
 
-    ``z_inf = C1 x + D11 w + D12 u``, ``z_2 = C2 x + D22 u``, ``z_1 = C3 x + D31 w + D32 u``
+    ``z_inf = C1 x + D11 w + D12 u``, ``z_2 = C2 x + D22 u``, ``z_1 = C3 x + D31 w + D32
+    u``
     with x, u the deviations from hover and w the wind force (N, 3 entries).
     A NamedTuple: ``C1, D11, D12, C2, D22, C3, D31, D32 = performance_channels(p)``, and
     ``ch._asdict()`` gives keyword arguments.
@@ -95,14 +98,15 @@ def performance_channels(
     angle_tol: object = 0.2,
     input_tol: object = (2.0, 1.0, 1.0, 0.05),
 ) -> PerformanceChannels:
-    """Performance channels by Bryson's rule: each output is a variable over its tolerance.
+    """Performance channels by Bryson's rule: each output is a variable over its
+    tolerance.
 
     The source never states its channels (errata 002-14). Here the three
     designs share **one** performance output, so that H-infinity, H2 and
     peak-to-peak designs differ only in the norm they minimise::
 
         z = ( x/p_x, y/p_y, z/p_z,  phi/a_phi, theta/a_theta, psi/a_psi,
-              u1~/r_1, u2/r_2, u3/r_3, u4/r_4 )                  (10 entries, dimensionless)
+              u1~/r_1, u2/r_2, u3/r_3, u4/r_4 )     (10 entries, dimensionless)
 
     (deviations from hover; ``u1~ = u1 - m g``). ``|z_i| = 1`` means "variable i
     at its tolerance". Hence C1 = C2 = C3 (positions and attitude), D12 = D22 =
@@ -171,12 +175,14 @@ def performance_channels(
 
 
 class ClosedLoopNorms(NamedTuple):
-    """Norms of the closed loop ``x' = (A + B1 K) x + B2 w`` for the performance channels.
+    """Norms of the closed loop ``x' = (A + B1 K) x + B2 w`` for the performance
+    channels.
 
     Attributes
     ----------
     hinf : float
-        ``||T_{w z_inf}||_inf`` (z_inf = (C1 + D12 K) x + D11 w), by the Hamiltonian test.
+        ``||T_{w z_inf}||_inf`` (z_inf = (C1 + D12 K) x + D11 w), by the Hamiltonian
+        test.
     hinf_frequency : float
         A frequency where it is attained, rad/s.
     h2 : float
@@ -198,7 +204,8 @@ def closed_loop_norms(
     *,
     psi: float = 0.0,
 ) -> ClosedLoopNorms:
-    """H-infinity and H2 norms of the closed loop with ``u = K x``, recomputed without an LMI solver.
+    """H-infinity and H2 norms of the closed loop with ``u = K x``, recomputed without
+    an LMI solver.
 
     The independent check of an LMI certificate: the H-infinity norm by the
     Hamiltonian-matrix test (gamma exceeds the norm iff the Hamiltonian has no
@@ -223,9 +230,11 @@ def closed_loop_norms(
 
     References
     ----------
-    S. Boyd, V. Balakrishnan and P. Kabamba, "A bisection method for computing the H-infinity
+    S. Boyd, V. Balakrishnan and P. Kabamba, "A bisection method for computing the
+    H-infinity
     norm of a transfer matrix", *Math. Control Signals Systems* 2, 207–219, 1989;
-    N. A. Bruinsma and M. Steinbuch, "A fast algorithm to compute the H-infinity norm of a
+    N. A. Bruinsma and M. Steinbuch, "A fast algorithm to compute the H-infinity norm of
+    a
     transfer function matrix", *Systems & Control Letters* 14, 287–293, 1990.
 
     Examples

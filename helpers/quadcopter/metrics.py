@@ -15,7 +15,7 @@ import numpy as np
 from .._validation import as_finite_array
 from ..metrics import trapezoid as _trapz
 from .model import _speeds_squared
-from .simulation import ClosedLoopResponse
+from .response import ClosedLoopResponse
 
 __all__ = [
     "RESPONSE_METRIC_UNITS",
@@ -42,7 +42,8 @@ RESPONSE_METRIC_UNITS: dict[str, str] = {
 
 @dataclass(frozen=True, eq=False)
 class ResponseMetrics(Mapping[str, float]):
-    """Figures of merit of one closed-loop response; also a read-only mapping (``dict(m)``).
+    """Figures of merit of one closed-loop response; also a read-only mapping
+    (``dict(m)``).
 
     Attributes
     ----------

@@ -1,4 +1,5 @@
-"""Quadcopter in × configuration: Newton–Euler model, rotor mixer, hover and its linearization.
+"""Quadcopter in × configuration: Newton–Euler model, rotor mixer, hover and its
+linearization.
 
 The model of the course report "Robust, Optimal, and LPV Control of a
 Quad-Copter", eqs. (2.4)–(2.8), with its errors corrected (source errata
@@ -143,12 +144,14 @@ _SPIN = np.array(
 
 
 class QuadInputError(ValueError):
-    """A rotor-level quantity is infeasible (a negative squared rotor speed); the message names it."""
+    """A rotor-level quantity is infeasible (a negative squared rotor speed); the
+    message names it."""
 
 
 @dataclass(frozen=True)
 class QuadParams:
-    """Parameters of the quadcopter (the source's Table 3.1, units corrected: errata 002-11).
+    """Parameters of the quadcopter (the source's Table 3.1, units corrected: errata
+    002-11).
 
     The mass is a parameter like the others so that a chapter can vary it
     (``dataclasses.replace(p, m=0.7)``).
@@ -169,7 +172,8 @@ class QuadParams:
     g : float
         Gravitational acceleration, m/s².
     Jr : float
-        Moment of inertia of one rotor about its axis, kg·m² (0 removes the gyroscopic term).
+        Moment of inertia of one rotor about its axis, kg·m² (0 removes the gyroscopic
+        term).
     """
 
     m: float = 0.8
@@ -209,7 +213,8 @@ class QuadParams:
 
 
 class _PlantBatch:
-    """The parameters of m plants as arrays of shape (m,), for :func:`_rhs` (one plant per batch member)."""
+    """The parameters of m plants as arrays of shape (m,), for :func:`_rhs` (one plant
+    per batch member)."""
 
     def __init__(self, members: list[QuadParams]) -> None:
         self.members = members
@@ -232,7 +237,9 @@ def _vector(
 ) -> np.ndarray:
     if finite:
         arr = as_finite_array(name, value)
-    else:  # numeric, any values: a blown-up state must reach the integrator, which names the step
+    # numeric, any values: a blown-up state must reach the integrator, which names the
+    # step
+    else:
         try:
             arr = np.asarray(value, dtype=float)
         except (TypeError, ValueError) as exc:
@@ -247,7 +254,8 @@ def _vector(
 
 
 def rotation_matrix(phi: object, theta: object, psi: object) -> np.ndarray:
-    """Body-to-inertial rotation ``R = R_z(psi) R_y(theta) R_x(phi)`` (Z-Y-X Euler angles).
+    """Body-to-inertial rotation ``R = R_z(psi) R_y(theta) R_x(phi)`` (Z-Y-X Euler
+    angles).
 
     The source's (2.1) has two wrong entries (errata 002-1); this is the
     correct product, a proper rotation (``R'R = I``, ``det R = 1``).
@@ -306,7 +314,8 @@ def mixer(params: QuadParams) -> np.ndarray:
     -------
     ndarray, shape (4, 4)
         Rows u1..u4, columns rotors 1..4 (numbering in the module docstring):
-        ``b * [[1, 1, 1, 1], [1, 1, -1, -1], [-1, 1, 1, -1]]`` and ``d * [-1, 1, -1, 1]``.
+        ``b * [[1, 1, 1, 1], [1, 1, -1, -1], [-1, 1, 1, -1]]`` and ``d * [-1, 1, -1,
+        1]``.
     """
     p = _check_params(params)
     return _SIGNS * np.array([[p.b], [p.b], [p.b], [p.d]])
@@ -314,27 +323,32 @@ def mixer(params: QuadParams) -> np.ndarray:
 
 @functools.lru_cache(maxsize=64)
 def _inverse_mixer_T(p: QuadParams) -> np.ndarray:
-    """``M^{-1}'`` with ``Omega^2 = u @ M^{-1}'`` (the matrix form of :func:`_speeds_squared`, for the inner loops)."""
+    """``M^{-1}'`` with ``Omega^2 = u @ M^{-1}'`` (the matrix form of
+    :func:`_speeds_squared`, for the inner loops)."""
     return _SIGNS / (4.0 * np.array([p.b, p.b, p.b, p.d])[:, None])
 
 
 def _speeds_squared(u: np.ndarray, p: QuadParams) -> np.ndarray:
-    # M^{-1} in closed form: the sign matrix S has S'S = 4 I, so M^{-1} = S' diag(1/b, 1/b, 1/b, 1/d) / 4,
+    # M^{-1} in closed form: the sign matrix S has S'S = 4 I, so M^{-1} = S' diag(1/b,
+    # 1/b, 1/b, 1/d) / 4,
     # i.e. Omega^2 = (u / (b, b, b, d)) @ S / 4 for row vectors u.
     bd = p.bd if type(p) is _PlantBatch else np.array([p.b, p.b, p.b, p.d])
     return (u / bd) @ _SIGNS / 4.0
 
 
 def hover_input(params: QuadParams) -> np.ndarray:
-    """Hover input ``u_eq = (m g, 0, 0, 0)`` (N, N, N, N·m), the source's (3.2). Shape (4,)."""
+    """Hover input ``u_eq = (m g, 0, 0, 0)`` (N, N, N, N·m), the source's (3.2). Shape
+    (4,)."""
     p = _check_params(params)
     return np.array([p.m * p.g, 0.0, 0.0, 0.0])
 
 
 def hover_state(position: object = (0.0, 0.0, 0.0), psi: float = 0.0) -> np.ndarray:
-    """Hover state: at rest at ``position`` (m), level, heading ``psi`` (rad). Shape (12,).
+    """Hover state: at rest at ``position`` (m), level, heading ``psi`` (rad). Shape
+    (12,).
 
-    Every such state with :func:`hover_input` is an equilibrium (the source's (3.1) takes all zero).
+    Every such state with :func:`hover_input` is an equilibrium (the source's (3.1)
+    takes all zero).
     """
     pos = as_finite_array("position", position)
     if pos.shape != (3,):
@@ -351,16 +365,19 @@ def hover_state(position: object = (0.0, 0.0, 0.0), psi: float = 0.0) -> np.ndar
 def quadcopter(
     t: float, x: object, u: object, params: QuadParams, w: object = None
 ) -> np.ndarray:
-    """Right-hand side of the 12-state quadcopter model (the corrected (2.8)), with wind.
+    """Right-hand side of the 12-state quadcopter model (the corrected (2.8)), with
+    wind.
 
     Parameters
     ----------
     t : float
         Time, s (unused: the plant is time-invariant).
     x : array_like, shape (12,) or (m, 12)
-        State ``[x, xdot, y, ydot, z, zdot, phi, phidot, theta, thetadot, psi, psidot]`` (m, m/s, rad, rad/s).
+        State ``[x, xdot, y, ydot, z, zdot, phi, phidot, theta, thetadot, psi, psidot]``
+        (m, m/s, rad, rad/s).
     u : array_like, shape (4,) or (m, 4)
-        ``(u1 [N], u2 [N], u3 [N], u4 [N·m])``; a single u is shared by a batch of states.
+        ``(u1 [N], u2 [N], u3 [N], u4 [N·m])``; a single u is shared by a batch of
+        states.
         Used as given (no saturation); for the gyroscopic term the rotor speeds
         are recovered with the inverse mixer, negative squared speeds clipped at 0.
     params : QuadParams
@@ -407,8 +424,10 @@ def quadcopter(
 def _rhs(
     X: np.ndarray, U: np.ndarray, W: np.ndarray | None, p: Any, out: np.ndarray
 ) -> np.ndarray:
-    # Written for few numpy calls per evaluation (it runs at every Runge-Kutta stage of a simulation).
-    # p is a QuadParams, or a _PlantBatch whose parameters are arrays of shape (m,) (one plant per member).
+    # Written for few numpy calls per evaluation (it runs at every Runge-Kutta stage of
+    # a simulation).
+    # p is a QuadParams, or a _PlantBatch whose parameters are arrays of shape (m,) (one
+    # plant per member).
     batch_p = type(p) is _PlantBatch
     c, s = np.cos(X[..., 6::2]), np.sin(X[..., 6::2])  # of (phi, theta, psi)
     cf, ct, cp = c[..., 0], c[..., 1], c[..., 2]
@@ -445,7 +464,8 @@ def _rhs(
 
 
 class HoverLinearization(NamedTuple):
-    """``x' = A x + B1 u + B2 w`` about hover (deviations from :func:`hover_state`, :func:`hover_input`).
+    """``x' = A x + B1 u + B2 w`` about hover (deviations from :func:`hover_state`,
+    :func:`hover_input`).
 
     A NamedTuple, so ``A, B1, B2 = linearize_hover(p)`` works.
 

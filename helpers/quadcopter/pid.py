@@ -16,8 +16,8 @@ import numpy as np
 from .._validation import DimensionError, as_finite_array, check_time_grid
 from ..simulation import integrate_piecewise as _integrate
 from .model import QuadParams, _check_params, _vector, hover_input, hover_state
+from .response import ClosedLoopResponse
 from .simulation import (
-    ClosedLoopResponse,
     _as_wind,
     _constant_between_breakpoints,
     _on_segment,
@@ -43,11 +43,13 @@ class PIDGains:
     Attributes
     ----------
     kp_pos, ki_pos, kd_pos : float
-        Position loop, position error -> desired acceleration: (m/s²)/m, (m/s²)/(m·s), (m/s²)/(m/s).
+        Position loop, position error -> desired acceleration: (m/s²)/m, (m/s²)/(m·s),
+        (m/s²)/(m/s).
     kp_z, ki_z, kd_z : float
         Altitude loop, height error -> thrust: N/m, N/(m·s), N/(m/s).
     kp_att, ki_att, kd_att : float
-        Attitude loops, angle error -> u2, u3 (N) and u4 (N·m): per rad, per rad·s, per rad/s.
+        Attitude loops, angle error -> u2, u3 (N) and u4 (N·m): per rad, per rad·s, per
+        rad/s.
     """
 
     kp_pos: float = 2.0
@@ -64,7 +66,8 @@ class PIDGains:
 def _pid(
     x: np.ndarray, xi: np.ndarray, p: QuadParams, k: PIDGains, ref: tuple, literal: bool
 ):
-    # vectorised over the axes (it runs at every Runge-Kutta stage); element by element the same
+    # vectorised over the axes (it runs at every Runge-Kutta stage); element by element
+    # the same
     # arithmetic as the loops of pid_law's docstring
     lead = np.broadcast_shapes(x.shape[:-1], xi.shape[:-1])
     psi_d = ref[3]
@@ -94,7 +97,8 @@ def _check_ref(ref: object) -> tuple[float, float, float, float]:
     r = as_finite_array("ref", ref)
     if r.shape != (4,):
         raise DimensionError(
-            f"ref must be (x_d [m], y_d [m], z_d [m], psi_d [rad]), shape (4,); got {r.shape}"
+            "ref must be (x_d [m], y_d [m], z_d [m], psi_d [rad]), shape (4,); got"
+            f" {r.shape}"
         )
     return tuple(float(v) for v in r)  # type: ignore[return-value]
 
@@ -107,10 +111,12 @@ def pid_law(
     ref: object = (0.0, 0.0, 0.0, 0.0),
     literal: bool = False,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """The cascaded PID of the PID chapter (the source's §4.1, with its errata repaired).
+    """The cascaded PID of the PID chapter (the source's §4.1, with its errata
+    repaired).
 
     Position loop -> desired accelerations ``(u_x, u_y)`` -> desired roll and pitch
-    ``phi_d = (u_x sin psi - u_y cos psi)/g``, ``theta_d = (u_x cos psi + u_y sin psi)/g``
+    ``phi_d = (u_x sin psi - u_y cos psi)/g``, ``theta_d = (u_x cos psi + u_y sin
+    psi)/g``
     (the factor ``1/g`` that the source's (4.4)-(4.5) drop, errata 002-12);
     attitude loops -> u2, u3, u4; altitude loop plus hover feed-forward,
     divided by ``cos phi cos theta`` -> u1. Derivatives act on the measurement.
@@ -126,7 +132,8 @@ def pid_law(
     gains : PIDGains, optional
         Default: Table 4.1.
     ref : array_like, shape (4,), optional
-        ``(x_d, y_d, z_d, psi_d)`` in m and rad (default hover at the origin, heading 0).
+        ``(x_d, y_d, z_d, psi_d)`` in m and rad (default hover at the origin, heading
+        0).
     literal : bool, optional
         Use (4.4)-(4.5) as printed, without ``1/g`` (unstable; for the erratum).
 
@@ -155,7 +162,8 @@ def pid_closed_loop(
     plant_params: object = None,
     w: Callable[[float], Any] | None = None,
 ) -> Callable[[float, np.ndarray], np.ndarray]:
-    """Right-hand side ``f(t, s)`` of the PID closed loop, ``s = (x, xi)`` with 18 entries.
+    """Right-hand side ``f(t, s)`` of the PID closed loop, ``s = (x, xi)`` with 18
+    entries.
 
     Parameters
     ----------
@@ -198,7 +206,8 @@ def _pid_loop(
     wind: Callable[[float], Any],
     clock: Callable[[float], float] | None = None,
 ) -> Callable[[float, np.ndarray], np.ndarray]:
-    """The PID closed loop ``f(t, s)``; with a ``clock``, plant and wind are evaluated at ``clock(t)``."""
+    """The PID closed loop ``f(t, s)``; with a ``clock``, plant and wind are evaluated
+    at ``clock(t)``."""
 
     if clock is not None:  # inputs constant on this segment are evaluated once
         t_seg = clock(-np.inf)
@@ -243,8 +252,10 @@ def simulate_pid(
     Parameters
     ----------
     params, t, x0, w, omega_max, plant_params
-        As in :func:`simulate_state_feedback` (a list of plants gives one per batch member;
-        jumps of the wind and of the plant listed as ``breakpoints`` are integrated exactly).
+        As in :func:`simulate_state_feedback` (a list of plants gives one per batch
+        member;
+        jumps of the wind and of the plant listed as ``breakpoints`` are integrated
+        exactly).
     gains, ref
         As in :func:`pid_law`; the target state is hover at ``ref``.
 

@@ -46,13 +46,15 @@ def rotor_inputs(omega: object, params: QuadParams) -> np.ndarray:
     w = _vector("omega", omega, 4, "rotor speeds in rad/s")
     if np.any(w < 0):
         raise QuadInputError(
-            f"omega must be >= 0 (speed magnitudes; the spin direction is fixed); got {w}"
+            "omega must be >= 0 (speed magnitudes; the spin direction is fixed); got"
+            f" {w}"
         )
     return (w**2) @ mixer(params).T
 
 
 def rotor_speeds_squared(u: object, params: QuadParams) -> np.ndarray:
-    """Squared rotor speeds ``Omega² = M^{-1} u`` for commanded inputs (may be negative: infeasible).
+    """Squared rotor speeds ``Omega² = M^{-1} u`` for commanded inputs (may be negative:
+    infeasible).
 
     Parameters
     ----------
@@ -63,7 +65,8 @@ def rotor_speeds_squared(u: object, params: QuadParams) -> np.ndarray:
     Returns
     -------
     ndarray, shape of u
-        Omega_1² .. Omega_4², rad²/s². A negative entry is a command no rotor can produce.
+        Omega_1² .. Omega_4², rad²/s². A negative entry is a command no rotor can
+        produce.
     """
     return _speeds_squared(_vector("u", u, 4, "inputs u1..u4"), _check_params(params))
 
@@ -99,13 +102,15 @@ def rotor_speeds(u: object, params: QuadParams) -> np.ndarray:
     if np.any(W < 0):
         k = np.unravel_index(int(np.argmin(W)), W.shape)
         raise QuadInputError(
-            f"u is infeasible: it needs Omega_{k[-1] + 1}^2 = {W[k]:.4g} rad^2/s^2 < 0 (at index {tuple(int(i) for i in k)})"
+            f"u is infeasible: it needs Omega_{k[-1] + 1}^2 = {W[k]:.4g} rad^2/s^2 < 0"
+            f" (at index {tuple(int(i) for i in k)})"
         )
     return np.sqrt(W)
 
 
 def rotor_speed_limit(params: QuadParams, thrust_to_weight: float = 2.0) -> float:
-    """Largest rotor speed, rad/s, for a given thrust-to-weight ratio: ``sqrt(TW m g / (4 b))``.
+    """Largest rotor speed, rad/s, for a given thrust-to-weight ratio: ``sqrt(TW m g /
+    (4 b))``.
 
     The source states no motor limit; the chapters assume a thrust-to-weight
     ratio of 2, i.e. ``Omega_max = sqrt(2) Omega_hover = 452 rad/s``.
@@ -123,7 +128,8 @@ def rotor_speed_limit(params: QuadParams, thrust_to_weight: float = 2.0) -> floa
 
 
 def saturate_rotors(u: object, params: QuadParams, omega_max: float) -> np.ndarray:
-    """The input the rotors actually produce when each is clipped to ``0 <= Omega_i <= omega_max``.
+    """The input the rotors actually produce when each is clipped to ``0 <= Omega_i <=
+    omega_max``.
 
     ``u_applied = M clip(M^{-1} u, 0, omega_max^2)`` with the mixer M.
 

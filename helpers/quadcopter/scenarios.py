@@ -24,8 +24,9 @@ __all__ = [
 PID_INITIAL_STATE: np.ndarray = np.array(
     [0.2, 0.0, 0.3, 0.15, 0.2, 0.0, 0.1, 0.0, -0.1, 0.0, 0.0, 0.0]
 )
-"""Initial state of the PID chapter (the source's 10-entry x0 read as the first 10 states, psi = psidot = 0;
-errata 002-12): 0.2 m ahead, 0.3 m left and moving left at 0.15 m/s, 0.2 m high, rolled 0.1 rad, pitched -0.1 rad."""
+"""Initial state of the PID chapter (the source's 10-entry x0 read as the first 10
+states, psi = psidot = 0; errata 002-12): 0.2 m ahead, 0.3 m left and moving left at
+0.15 m/s, 0.2 m high, rolled 0.1 rad, pitched -0.1 rad."""
 PID_INITIAL_STATE.setflags(write=False)
 
 
@@ -88,7 +89,8 @@ class GustScenario:
         Raises
         ------
         ValueError
-            If ``h`` is not positive, or ``t_end`` or a breakpoint is not a multiple of ``h``.
+            If ``h`` is not positive, or ``t_end`` or a breakpoint is not a multiple of
+            ``h``.
         """
         h = float(h)
         if not (np.isfinite(h) and h > 0):
@@ -111,15 +113,19 @@ def gust_scenario(
     magnitude: float | None = None,
     t_end: float | None = None,
 ) -> GustScenario:
-    """The three scenarios of the source's §4.2, with the details it leaves out (errata 002-13).
+    """The three scenarios of the source's §4.2, with the details it leaves out (errata
+    002-13).
 
-    ==============  =========================================  =====================================  ======
-    name            initial state                              wind force                             t_end
-    ==============  =========================================  =====================================  ======
-    ``nominal``     :data:`PID_INITIAL_STATE` (PID chapter)    none                                   20 s
-    ``scenario1``   hover at the origin                        0.4 N along x, 8 s <= t < 9 s (mild)   20 s
-    ``scenario2``   hover at the origin                        0.9 N along x, 8 s <= t < 12 s         20 s
-    ==============  =========================================  =====================================  ======
+    =============  ======================  ==============================  =====
+    name           initial state           wind force                      t_end
+    =============  ======================  ==============================  =====
+    ``nominal``    the PID chapter's x0    none                            20 s
+    ``scenario1``  hover at the origin     0.4 N along x, 8 s <= t < 9 s   20 s
+                                           (mild)
+    ``scenario2``  hover at the origin     0.9 N along x, 8 s <= t < 12 s  20 s
+    =============  ======================  ==============================  =====
+
+    The PID chapter's x0 is :data:`PID_INITIAL_STATE`.
 
     Assumptions (the source gives magnitudes without units or axis): the gust
     is a **force** in newtons on the centre of mass, along the inertial x

@@ -11,7 +11,6 @@ is :func:`helpers.simulation.integrate_piecewise`.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
 from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
@@ -31,19 +30,20 @@ from .model import (
     mixer,
     quadcopter,
 )
+from .response import ClosedLoopResponse
 from .rotors import saturate_rotors
 from .scenarios import GustScenario
 
 __all__ = [
     "GainSchedule",
-    "ClosedLoopResponse",
     "simulate_state_feedback",
 ]
 
 
 @runtime_checkable
 class GainSchedule(Protocol):
-    """Anything with a method ``gain(t, x)`` returning the gain to use, shape (4, 12) or (m, 4, 12).
+    """Anything with a method ``gain(t, x)`` returning the gain to use, shape (4, 12) or
+    (m, 4, 12).
 
     ``t`` is the time in s and ``x`` the absolute state, (12,) or a batch
     (m, 12). The method is called at every Runge–Kutta stage, so it must be a
@@ -60,76 +60,6 @@ class GainSchedule(Protocol):
 GainLike = np.ndarray | Callable[[float, np.ndarray], np.ndarray] | GainSchedule
 
 
-@dataclass(frozen=True)
-class ClosedLoopResponse:
-    """A simulated closed-loop response on the nonlinear model.
-
-    Shapes use N = len(t) and, for a batch of m simulations, an extra axis m
-    after the time axis (as :func:`helpers.rk4` returns them).
-
-    Attributes
-    ----------
-    t : ndarray, shape (N,)
-        Time, s.
-    x : ndarray, shape (N, 12) or (N, m, 12)
-        Absolute state (m, m/s, rad, rad/s).
-    u : ndarray, shape (N, 4) or (N, m, 4)
-        Input applied to the plant (after rotor saturation if any): N, N, N, N·m.
-    u_cmd : ndarray, shape of u
-        Input commanded by the controller (equal to u without saturation).
-    u_eq : ndarray, shape of u
-        The controller's feed-forward along t (the hover input, or a scheduled one).
-    w : ndarray, shape (N, 3) or (N, m, 3)
-        Wind force at the sample times, N (zeros without wind).
-    x_eq : ndarray, shape (12,)
-        Target state (hover point).
-    params : QuadParams
-        Parameters of the controller's model (used for l, b, d in :func:`response_metrics`).
-    omega_max : float or None
-        Rotor speed limit used, rad/s (None: ideal actuators).
-    controller_state : ndarray or None
-        Internal states of a dynamic controller (the PID's 6 integrators), shape (N, [m,] 6).
-    """
-
-    t: np.ndarray
-    x: np.ndarray
-    u: np.ndarray
-    u_cmd: np.ndarray
-    u_eq: np.ndarray
-    w: np.ndarray
-    x_eq: np.ndarray
-    params: QuadParams
-    omega_max: float | None = None
-    controller_state: np.ndarray | None = None
-
-    @property
-    def batch(self) -> int | None:
-        """Number of simulations in a batch, or None for a single one."""
-        return None if self.x.ndim == 2 else int(self.x.shape[1])
-
-    def member(self, i: int) -> ClosedLoopResponse:
-        """The i-th simulation of a batch, as a single response."""
-        if self.batch is None:
-            raise ValueError(
-                "member(i) needs a batch response; this one is a single simulation"
-            )
-        if not -self.batch <= int(i) < self.batch:
-            raise IndexError(f"i must be in [0, {self.batch}); got {i}")
-        cs = None if self.controller_state is None else self.controller_state[:, i]
-        return ClosedLoopResponse(
-            self.t,
-            self.x[:, i],
-            self.u[:, i],
-            self.u_cmd[:, i],
-            self.u_eq[:, i],
-            self.w[:, i],
-            self.x_eq,
-            self.params,
-            self.omega_max,
-            cs,
-        )
-
-
 def _as_gain_function(
     K: object,
 ) -> tuple[Callable[[float, np.ndarray], np.ndarray], np.ndarray | None]:
@@ -141,7 +71,8 @@ def _as_gain_function(
     Ka = as_finite_array("K", K)
     if Ka.shape[-2:] != (4, 12) or Ka.ndim not in (2, 3):
         raise DimensionError(
-            f"K must have shape (4, 12) or a batch (m, 4, 12) (u = u_eq + K (x - x_eq)); got {Ka.shape}"
+            "K must have shape (4, 12) or a batch (m, 4, 12) (u = u_eq + K (x -"
+            f" x_eq)); got {Ka.shape}"
         )
     return (lambda t, x: Ka), Ka
 
@@ -157,11 +88,15 @@ def _constant(value: Any) -> Callable[[float], Any]:
 
 
 def _constant_between_breakpoints(source: object) -> bool:
-    """True if a time-dependent input is constant between consecutive entries of its ``breakpoints``.
+    """True if a time-dependent input is constant between consecutive entries of its
+    ``breakpoints``.
 
-    Such an input (a gust, a payload profile's plant or feed-forward, a gain schedule played back
-    from samples, a constant) is evaluated once per integration segment instead of at every stage.
-    Objects declare it with a true ``_piecewise_constant`` attribute (a gain schedule so marked
+    Such an input (a gust, a payload profile's plant or feed-forward, a gain schedule
+    played back
+    from samples, a constant) is evaluated once per integration segment instead of at
+    every stage.
+    Objects declare it with a true ``_piecewise_constant`` attribute (a gain schedule so
+    marked
     must not depend on the state).
     """
     return (
@@ -172,7 +107,8 @@ def _constant_between_breakpoints(source: object) -> bool:
 
 
 def _on_segment(fn: Callable, constant: bool, t_seg: float, *args: Any) -> Callable:
-    """``fn`` on one integration segment: its value at ``t_seg`` if it is constant there, else ``fn`` itself."""
+    """``fn`` on one integration segment: its value at ``t_seg`` if it is constant
+    there, else ``fn`` itself."""
     if not constant:
         return fn
     value = fn(t_seg, *args)
@@ -201,7 +137,8 @@ def _time_function(
     arr = as_finite_array(name, value)
     if arr.shape[-len(shape) :] != shape:
         raise DimensionError(
-            f"{name} must have shape {shape} or (m,) + {shape}, or be a callable of t; got {arr.shape}"
+            f"{name} must have shape {shape} or (m,) + {shape}, or be a callable of t;"
+            f" got {arr.shape}"
         )
     return _constant(arr)
 
@@ -209,7 +146,8 @@ def _time_function(
 def _plant_params(
     plant_params: object, default: QuadParams, batch: int | None = None
 ) -> Callable[[float], Any]:
-    """``plant_params`` as a callable of t: a QuadParams, or a :class:`_PlantBatch` for a list (one per member)."""
+    """``plant_params`` as a callable of t: a QuadParams, or a :class:`_PlantBatch` for
+    a list (one per member)."""
     if plant_params is None:
         return _constant(default)
     if isinstance(plant_params, QuadParams):
@@ -217,23 +155,28 @@ def _plant_params(
     if isinstance(plant_params, (list, tuple)):
         if batch is None or len(plant_params) != batch:
             raise DimensionError(
-                f"a list of plant_params needs one per batch member ({batch} simulations); "
+                f"a list of plant_params needs one per batch member ({batch}"
+                " simulations); "
                 f"got {len(plant_params)}"
             )
         return _StackedPlant(list(plant_params))
     if callable(plant_params):
         return plant_params
     raise TypeError(
-        f"plant_params must be a QuadParams, a callable t -> QuadParams or a list of them; "
+        "plant_params must be a QuadParams, a callable t -> QuadParams or a list of"
+        " them; "
         f"got {type(plant_params).__name__}"
     )
 
 
 class _StackedPlant:
-    """One plant per batch member (QuadParams or callables t -> QuadParams): called with t, a :class:`_PlantBatch`.
+    """One plant per batch member (QuadParams or callables t -> QuadParams): called with
+    t, a :class:`_PlantBatch`.
 
-    Each distinct source is called once per evaluation; the batch is cached on the parameter
-    values (QuadParams is hashable), so a piecewise-constant plant builds it once per piece.
+    Each distinct source is called once per evaluation; the batch is cached on the
+    parameter
+    values (QuadParams is hashable), so a piecewise-constant plant builds it once per
+    piece.
     """
 
     def __init__(self, plants: list) -> None:
@@ -242,7 +185,8 @@ class _StackedPlant:
         for i, q in enumerate(plants):
             if not (isinstance(q, QuadParams) or callable(q)):
                 raise TypeError(
-                    f"plant_params[{i}] must be a QuadParams or a callable t -> QuadParams; "
+                    f"plant_params[{i}] must be a QuadParams or a callable t ->"
+                    " QuadParams; "
                     f"got {type(q).__name__}"
                 )
             for j, src in enumerate(sources):  # noqa: B007 (j is used after the loop)
@@ -273,18 +217,22 @@ class _StackedPlant:
 
 
 class _StackedWind:
-    """One wind per batch member: called with a time it returns shape (m, 3); its breakpoints are the union.
+    """One wind per batch member: called with a time it returns shape (m, 3); its
+    breakpoints are the union.
 
-    When every member is a :class:`GustScenario` or None (the usual case), the pulses are
+    When every member is a :class:`GustScenario` or None (the usual case), the pulses
+    are
     evaluated for the whole batch at once from arrays of their forces and on/off times,
-    with the same comparisons as :meth:`GustScenario.__call__` (so the values are identical).
+    with the same comparisons as :meth:`GustScenario.__call__` (so the values are
+    identical).
     """
 
     def __init__(self, winds: list) -> None:
         for i, w in enumerate(winds):
             if w is not None and not callable(w):
                 raise TypeError(
-                    f"w[{i}] must be None, a GustScenario or a callable w(t); got {type(w).__name__}"
+                    f"w[{i}] must be None, a GustScenario or a callable w(t); got"
+                    f" {type(w).__name__}"
                 )
         self.winds = list(winds)
         self.breakpoints = tuple(
@@ -325,22 +273,27 @@ def _as_wind(w: object, batch: int | None) -> object:
     if isinstance(w, (list, tuple)):
         if batch is None or len(w) != batch:
             raise DimensionError(
-                f"a list of winds needs one per batch member ({batch} simulations); got {len(w)}"
+                f"a list of winds needs one per batch member ({batch} simulations);"
+                f" got {len(w)}"
             )
         return _StackedWind(list(w))
     if w is not None and not callable(w):
         raise TypeError(
-            f"w must be None, a GustScenario, a callable w(t) or a list of them; got {type(w).__name__}"
+            "w must be None, a GustScenario, a callable w(t) or a list of them; got"
+            f" {type(w).__name__}"
         )
     return w
 
 
 def _plant_rhs(X: np.ndarray, U: np.ndarray, W: object, p: object) -> np.ndarray:
-    """:func:`quadcopter` for the simulation loops: the same right-hand side, checks only what can vary.
+    """:func:`quadcopter` for the simulation loops: the same right-hand side, checks
+    only what can vary.
 
-    ``X`` comes from the integrator and ``U`` from the control law (arrays); a wind, a plant or
+    ``X`` comes from the integrator and ``U`` from the control law (arrays); a wind, a
+    plant or
     shapes outside the common case (one u and at most one w per state) go through
-    :func:`quadcopter`, which checks them and names what is wrong. Overflow warnings are the
+    :func:`quadcopter`, which checks them and names what is wrong. Overflow warnings are
+    the
     caller's to silence (:func:`_integrate` does, for the whole integration).
     """
     if W is not None:
@@ -363,7 +316,8 @@ def _plant_rhs(X: np.ndarray, U: np.ndarray, W: object, p: object) -> np.ndarray
     ):
         if not batch_p:
             return quadcopter(0.0, X, U, p, w=W)
-        # one plant per member: check the shapes with the first member's parameters (the message names
+        # one plant per member: check the shapes with the first member's parameters (the
+        # message names
         # the argument), then require the full batch everywhere
         quadcopter(0.0, X, U, p.members[0], w=W)
         if (
@@ -372,7 +326,8 @@ def _plant_rhs(X: np.ndarray, U: np.ndarray, W: object, p: object) -> np.ndarray
             or (W is not None and W.shape[:-1] not in ((), lead))
         ):
             raise DimensionError(
-                f"with one plant per batch member ({p.size}), x and u must be batches of {p.size}; "
+                f"with one plant per batch member ({p.size}), x and u must be batches"
+                f" of {p.size}; "
                 f"got x {X.shape}, u {U.shape}"
             )
     return _rhs(
@@ -383,7 +338,8 @@ def _plant_rhs(X: np.ndarray, U: np.ndarray, W: object, p: object) -> np.ndarray
 def _saturation(
     p: QuadParams, omega_max: float | None
 ) -> Callable[[np.ndarray], np.ndarray] | None:
-    """``u -> saturate_rotors(u, p, omega_max)`` with the checks and the mixer done once (None: ideal)."""
+    """``u -> saturate_rotors(u, p, omega_max)`` with the checks and the mixer done once
+    (None: ideal)."""
     if omega_max is None:
         return None
     saturate_rotors(np.zeros(4), p, omega_max)  # validates omega_max
@@ -423,14 +379,15 @@ def simulate_state_feedback(
     omega_max: float | None = None,
     plant_params: object = None,
 ) -> ClosedLoopResponse:
-    """Simulate ``u = u_eq + K (x - x_eq)`` on the nonlinear quadcopter with :func:`helpers.rk4`.
+    """Simulate ``u = u_eq + K (x - x_eq)`` on the nonlinear quadcopter with
+    :func:`helpers.rk4`.
 
     Parameters
     ----------
     params : QuadParams
         The controller's model: its hover input is the default ``u_eq`` and it
         is the default plant.
-    K : array_like, shape (4, 12) or (m, 4, 12); or callable ``K(t, x)``; or a :class:`GainSchedule`
+    K : array_like (4, 12) or (m, 4, 12), callable ``K(t, x)``, or :class:`GainSchedule`
         Constant gain (a batch of m gains simulates m closed loops at once),
         or a gain computed from the time (s) and the absolute state (12,) or
         (m, 12) at every stage, returning (4, 12) or (m, 4, 12).
@@ -445,13 +402,14 @@ def simulate_state_feedback(
     x_eq : array_like, shape (12,), optional
         Target state (default hover at the origin, :func:`hover_state`).
     u_eq : array_like, shape (4,) or (m, 4), or callable ``u_eq(t)``, optional
-        Feed-forward (default :func:`hover_input` of ``params``, i.e. ``(m g, 0, 0, 0)``).
+        Feed-forward (default :func:`hover_input` of ``params``, i.e. ``(m g, 0, 0,
+        0)``).
         A callable serves a scheduled feed-forward, e.g. ``m(t) g``.
     omega_max : float, optional
         Rotor speed limit, rad/s: the applied input is :func:`saturate_rotors`
         of the commanded one (rotor speeds clipped to ``[0, omega_max]``).
         Default: ideal actuators (any u, even a negative squared rotor speed).
-    plant_params : QuadParams or callable ``t -> QuadParams``, or a list of them, optional
+    plant_params : QuadParams, callable ``t -> QuadParams``, or a list of them, optional
         The simulated plant, if it differs from the controller's model (model
         mismatch; a time-varying mass). Default ``params``. A list gives one
         plant per batch member (e.g. constant-mass and payload-drop flights in
@@ -473,7 +431,8 @@ def simulate_state_feedback(
     -----
     Jumps. If the wind, ``plant_params``, ``u_eq`` or the gain schedule ``K`` has a
     ``breakpoints`` attribute (times in s where it jumps; they must be grid points, e.g.
-    :attr:`GustScenario.breakpoints`), the integration restarts at every one of them, and
+    :attr:`GustScenario.breakpoints`), the integration restarts at every one of them,
+    and
     inside each segment all four are evaluated at the stage time moved into the open
     segment (by a relative 1e-9). A piecewise-constant input (a gust, a payload drop, a
     switched gain) is therefore constant within every RK4 step and the result keeps the
@@ -509,7 +468,8 @@ def simulate_state_feedback(
         and x_init.shape[0] != K_const.shape[0]
     ):
         raise DimensionError(
-            f"a batch of {K_const.shape[0]} gains needs x0 of shape (12,) or ({K_const.shape[0]}, 12); "
+            f"a batch of {K_const.shape[0]} gains needs x0 of shape (12,) or"
+            f" ({K_const.shape[0]}, 12); "
             f"got {x_init.shape}"
         )
 
@@ -521,7 +481,8 @@ def simulate_state_feedback(
     def command(tk: float, x: np.ndarray) -> np.ndarray:
         return ueq(tk) + _apply_gain(gain(tk, x), x - xe)
 
-    # one stage through the checks first: wrong shapes of u_eq, w, the gain or the plants are named here
+    # one stage through the checks first: wrong shapes of u_eq, w, the gain or the
+    # plants are named here
     u0 = np.asarray(command(tt[0], x_init), dtype=float)
     with np.errstate(over="ignore", invalid="ignore"):
         _plant_rhs(
@@ -537,7 +498,8 @@ def simulate_state_feedback(
     def make_f(
         clock: Callable[[float], float],
     ) -> Callable[[float, np.ndarray], np.ndarray]:
-        # inputs constant on this segment are evaluated once, the others at every stage (at clock(t))
+        # inputs constant on this segment are evaluated once, the others at every stage
+        # (at clock(t))
         t_seg = clock(-np.inf)
         wind_s, ueq_s, plant_s = (
             _on_segment(fn, const[n], t_seg)

@@ -22,11 +22,14 @@ module                      what it holds
 :mod:`helpers.phase`        phase-plane tools
 :mod:`helpers.plotting`     the book's plot style
 :mod:`helpers.animation`    kernel-free animations
+:mod:`helpers.explorer`     kernel-free explorers: a parameter moved in the page
+:mod:`helpers.claims`       the claim mechanism: every claim of the text checked
 ==========================  ====================================================
 
 The top level keeps only the names every chapter uses: the integrators
 :func:`euler`, :func:`rk4`, :func:`explicit_rk`, :func:`implicit_euler`, the
-plot :func:`style` and :class:`DimensionError`. Submodules are loaded on first
+plot :func:`style`, :class:`DimensionError`, and the claim mechanism
+:func:`claim` and :func:`claims_summary`. Submodules are loaded on first
 use (``helpers.lmi`` imports cvxpy, which takes about two seconds).
 """
 
@@ -34,14 +37,26 @@ from importlib import import_module
 from typing import Any
 
 from ._validation import DimensionError
+from .claims import claim, claims_summary
 from .integrators import euler, explicit_rk, implicit_euler, rk4
 from .plotting import style
 
-__all__ = ["euler", "rk4", "explicit_rk", "implicit_euler", "style", "DimensionError"]
+__all__ = [
+    "euler",
+    "rk4",
+    "explicit_rk",
+    "implicit_euler",
+    "style",
+    "DimensionError",
+    "claim",
+    "claims_summary",
+]
 
 _SUBMODULES = frozenset(
     {
         "animation",
+        "claims",
+        "explorer",
         "integrators",
         "lie",
         "lmi",

@@ -141,7 +141,9 @@ def execute(
         os.environ["CN_STRICT_CLAIMS"] = "1"
     else:
         os.environ.pop("CN_STRICT_CLAIMS", None)
-    os.environ.setdefault("MPLBACKEND", "module://matplotlib_inline.backend_inline")
+    # the backend of a reader's kernel (figures as image outputs), whatever the caller set
+    saved_backend = os.environ.get("MPLBACKEND")
+    os.environ["MPLBACKEND"] = "module://matplotlib_inline.backend_inline"
     try:
         client = NotebookClient(
             nb,
@@ -158,6 +160,10 @@ def execute(
             os.environ.pop("CN_STRICT_CLAIMS", None)
         else:
             os.environ["CN_STRICT_CLAIMS"] = saved
+        if saved_backend is None:
+            os.environ.pop("MPLBACKEND", None)
+        else:
+            os.environ["MPLBACKEND"] = saved_backend
 
 
 def run_edit(

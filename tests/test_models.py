@@ -71,6 +71,8 @@ def test_package_exports_match_the_modules():
         "implicit_euler",
         "style",
         "DimensionError",
+        "claim",
+        "claims_summary",
     }
     for name in helpers.__all__:
         assert getattr(helpers, name) is not None

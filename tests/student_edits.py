@@ -141,7 +141,7 @@ def execute(
         os.environ["CN_STRICT_CLAIMS"] = "1"
     else:
         os.environ.pop("CN_STRICT_CLAIMS", None)
-    # the backend of a reader's kernel (figures as image outputs), whatever the caller set
+    # a reader's kernel draws figures as image outputs, whatever the caller set
     saved_backend = os.environ.get("MPLBACKEND")
     os.environ["MPLBACKEND"] = "module://matplotlib_inline.backend_inline"
     try:

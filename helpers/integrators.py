@@ -163,8 +163,103 @@ def _call(f: RHS, t: float, x: np.ndarray, k: int) -> np.ndarray:
     return dx
 
 
+def _stability_radius(tab: ButcherTableau, theta: float) -> float:
+    """Largest r with |R(r e^{i theta})| <= 1 on (0, r], R the method's stability
+    function ``R(z) = 1 + z b^T (I - z A)^{-1} 1`` (sampled, to 0.1 %)."""
+    s = tab.stages
+    one = np.ones(s)
+    r = np.linspace(1e-4, 8.0, 8001)
+    z = r * np.exp(1j * theta)
+    # explicit method: (I - zA)^{-1} 1 by forward substitution, vectorised over z
+    y = np.empty((s, z.size), dtype=complex)
+    for i in range(s):
+        y[i] = one[i] + z * (tab.A[i, :i] @ y[:i] if i else 0.0)
+    R = 1.0 + z * (tab.b @ y)
+    bad = np.flatnonzero(np.abs(R) > 1.0 + 1e-12)
+    return (
+        float(r[bad[0] - 1]) if bad.size and bad[0] > 0 else (0.0 if bad.size else 8.0)
+    )
+
+
+def _step_advice(
+    f: RHS | None, tab: ButcherTableau | None, t: float, h: float, x: np.ndarray
+) -> str:
+    """What to try, from the Jacobian of f at the last finite state (best effort)."""
+    size = float(np.nanmax(np.abs(x))) if x is not None and np.size(x) else np.nan
+    fallback = (
+        "the solution blew up"
+        + (
+            f" (the state had grown to {size:.3g} one step before)"
+            if size > 1e6
+            else ""
+        )
+        + ": unstable dynamics, a finite escape, or a step too large for this problem;"
+        " halve the step: if the blow-up time stays, the model itself blows up"
+    )
+    if f is None or tab is None:
+        return fallback
+    try:
+        row = x
+        if x.ndim == 2:  # the first batch row (kept as a batch of one for f)
+            row = x[:1]
+        y = np.asarray(row, dtype=float)
+        f0 = np.asarray(f(t, y), dtype=float).reshape(-1)
+        n = f0.size
+        J = np.empty((n, n))
+        flat = y.reshape(-1)
+        for j in range(n):
+            d = 1e-7 * max(1.0, abs(flat[j]))
+            yp = flat.copy()
+            yp[j] += d
+            J[:, j] = (
+                np.asarray(f(t, yp.reshape(y.shape)), float).reshape(-1) - f0
+            ) / d
+            lam = np.linalg.eigvals(J)
+    except Exception:  # noqa: BLE001 - advice only; the error itself is raised anyway
+        return fallback
+    if not np.all(np.isfinite(lam)):
+        return fallback
+    limits = [
+        _stability_radius(tab, float(np.angle(lv))) / abs(lv)
+        for lv in lam
+        if lv.real < 0 and abs(lv) > 0
+    ]
+    h_max = min(limits) if limits else np.inf
+    grow = float(lam.real.max())
+    if h > h_max:
+        fast = lam[np.argmax(np.abs(lam))]
+        return (
+            f"the step h = {h:.3g} is too large for this problem: at t = {t:g} the "
+            f"Jacobian of f has eigenvalues up to |lambda| = {abs(fast):.3g}, and "
+            f"{tab.name} is stable along them only for h <= {h_max:.3g}; try "
+            f"h < {0.9 * h_max:.2g} (or an implicit method for a stiff problem)"
+        )
+    if grow > 0:
+        within = f"h <= {h_max:.3g}" if np.isfinite(h_max) else "no eigenvalue limits h"
+        return (
+            f"the step h = {h:.3g} is within {tab.name}'s stability limit at t = {t:g} "
+            f"({within}), but the dynamics there are unstable (an eigenvalue "
+            f"with real part {grow:.3g} > 0): the model itself grows without bound "
+            "(an unstable closed loop or a finite escape), so check the parameters "
+            "(gains, limits) rather than the step"
+        )
+    return (
+        f"the step h = {h:.3g} is within {tab.name}'s stability limit for the Jacobian "
+        f"at t = {t:g} (h <= {h_max:.3g}); the solution grew through a nonlinearity: "
+        "try a smaller step to tell a numerical from a physical blow-up"
+    )
+
+
 def _nonfinite(
-    method: str, k: int, t: np.ndarray, x: np.ndarray
+    method: str,
+    k: int,
+    t: np.ndarray,
+    x: np.ndarray,
+    *,
+    f: RHS | None = None,
+    tab: ButcherTableau | None = None,
+    last: np.ndarray | None = None,
+    t_last: float | None = None,
 ) -> NonFiniteStateError:
     rows = np.unique(np.argwhere(~np.isfinite(x))[:, 0]) if x.ndim == 2 else None
     which = (
@@ -172,10 +267,16 @@ def _nonfinite(
         if rows is not None
         else ""
     )
+    if last is not None and rows is not None and rows.size:
+        last = last[rows[:1]]  # diagnose a row that blew up
+    advice = (
+        _step_advice(f, tab, float(t[k - 1]), float(t[k] - t[k - 1]), last)
+        if (last is not None)
+        else _step_advice(None, None, 0.0, 0.0, x)
+    )
     return NonFiniteStateError(
         f"{method}: the state became non-finite at step {k} (t = {t[k]:g}, from t ="
-        f" {t[k - 1]:g}){which}; "
-        "the solution blew up or the step is too large for this problem"
+        f" {t[k - 1]:g}){which}; {advice}"
     )
 
 
@@ -281,7 +382,14 @@ def explicit_rk(
         # One reduction instead of isfinite().all(); a sum that overflows is checked in
         # full.
         if not np.isfinite(x.sum()) and not np.isfinite(x).all():
-            raise _nonfinite(tab.name, n + 1, tt, x)
+            # diagnose at the last state that had not yet grown far beyond the start
+            with np.errstate(all="ignore"):
+                size = np.abs(X[: n + 1]).reshape(n + 1, -1).max(axis=1)
+            calm = np.flatnonzero(size <= 1e3 * max(1.0, float(size[0])))
+            j = int(calm[-1]) if calm.size else 0
+            raise _nonfinite(
+                tab.name, n + 1, tt, x, f=f, tab=tab, last=X[j], t_last=float(tt[j])
+            )
         X[n + 1] = x
     return X
 

@@ -51,9 +51,11 @@ def test_unstable_model_is_not_blamed_on_the_step() -> None:
         rk4(f, [1.0], np.arange(0, 30, 0.001))
 
 
-def test_finite_escape_says_to_halve_the_step() -> None:
+def test_finite_escape_is_the_model_not_the_step() -> None:
     with (
         np.errstate(all="ignore"),
-        pytest.raises(NonFiniteStateError, match="halve the step"),
+        pytest.raises(
+            NonFiniteStateError, match=r"no eigenvalue limits h.*finite escape"
+        ),
     ):
         rk4(lambda t, x: x**2, [1.0], np.arange(0, 2, 0.001))

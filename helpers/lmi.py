@@ -121,6 +121,7 @@ class LMIError(RuntimeError):
         self.value = value
         self.worst_lmi_eig = worst_lmi_eig
         self.timings: Timings | None = None
+        self.steps: tuple[str, ...] = ()  # the ladder steps tried (see _synthesize)
 
 
 class InfeasibleError(LMIError):
@@ -415,7 +416,7 @@ def _solve(prob: cp.Problem, solver: str, options: Mapping[str, Any], what: str)
         raise ValueError(f"solver_options: {solver} rejected an option ({exc})") from None
     except cp.error.SolverError as exc:
         raise LMIError(f"{what}: solver {solver} failed without a status ({exc}); the problem may be "
-                       "badly scaled or infeasible") from None
+                       "badly scaled or infeasible", status="solver_error") from None
     dt = time.perf_counter() - t0
     if prob.status in (cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE):
         raise InfeasibleError(
@@ -423,8 +424,10 @@ def _solve(prob: cp.Problem, solver: str, options: Mapping[str, Any], what: str)
             "is (A, B1) stabilisable at every vertex, and is the requested bound achievable?",
             status=prob.status,
         )
-    if prob.status != cp.OPTIMAL:
+    if prob.status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
         raise LMIError(f"{what}: solver {solver} returned status {prob.status!r}, not 'optimal'", status=prob.status)
+    # 'optimal_inaccurate' goes on to the independent check, which decides; the
+    # result reports the status either way.
     return dt
 
 
@@ -538,7 +541,8 @@ def _run(prog: _Program, solver: str, options: Mapping[str, Any], what: str, clo
         wall = _solve(prob, solver, options, what)
     except LMIError as exc:
         lv = prog.level.value  # current only when the solver returned a status
-        if exc.status is not None and exc.value is None and lv is not None and np.isfinite(lv):
+        if exc.status not in (None, "solver_error") and exc.value is None and lv is not None \
+                and np.isfinite(lv):
             exc.value = level_to_norm(float(lv))
         raise
     finally:
@@ -582,36 +586,128 @@ def _certify(what: str, verts: list[dict[str, np.ndarray]], numeric: Callable, X
     return X, K, worst, poles
 
 
+#: Tighter Clarabel tolerances for the second rung of the ladder.
+_TIGHT = {"CLARABEL": {"tol_gap_abs": 1e-10, "tol_gap_rel": 1e-10, "tol_feas": 1e-10,
+                       "max_iter": 400}}
+#: How far above the solver's (uncertified) value the third rung fixes the bound.
+_BOUND_STEPS = (1e-6, 1e-5, 1e-4)
+
+
+def _reason(exc: LMIError) -> str:
+    if isinstance(exc, VerificationError):
+        w = exc.worst_lmi_eig
+        return ("its point fails the independent check"
+                + (f" (an LMI violated by {w:.2g})" if w is not None else ""))
+    if exc.status == "solver_error":
+        return "the solver stopped without an answer"
+    return f"the solver returned status {exc.status!r}"
+
+
 def _synthesize(spec: _Spec, *, bound: float | None, backoff: float | None, margin: float, solver: str,
                 solver_options: Mapping[str, Any]) -> Synthesis:
-    """Solve once (twice with a back-off), verify, and return the result with its timings."""
+    """Solve, verify, and return the result with its timings; on failure, climb the ladder.
+
+    The ladder (each step recorded in ``extra["steps"]``): (1) the problem as asked;
+    (2) the same with tighter solver tolerances; (3) when the optimum was asked for,
+    the bound fixed 1e-6, 1e-5, then 1e-4 (relative) above the solver's uncertified
+    value, with small gains as the objective (this keeps X away from singular, where
+    the infimum sits). Nothing after (1) runs when (1) is certified. When a requested
+    bound cannot be certified, the optimum is computed to tell whether the bound is
+    below it (then :class:`InfeasibleError`).
+    """
     kind, verts, dims, build, numeric = spec.kind, spec.verts, spec.dims, spec.build, spec.numeric
     level_to_norm, norm_to_level = spec.level_to_norm, spec.norm_to_level
     clock = _Clock()
     what = _WHAT[kind]
     extra: dict[str, Any] = {"vertices": len(verts)}
+    steps: list[str] = []
+    tight = dict(_TIGHT.get(solver, {}), **solver_options)
+
+    def attempt(cap: float | None, options: Mapping[str, Any], label: str):
+        prog = _program(dims, build, margin, cap, clock)
+        try:
+            X, Y, level, vals, dt = _run(prog, solver, options, what, clock, level_to_norm)
+            X, K, worst, poles = _certify(what, verts, numeric, X, Y, vals, margin,
+                                          level_to_norm(level), clock)
+        except InfeasibleError:
+            raise
+        except LMIError as exc:
+            steps.append(f"{label}: not certified, {_reason(exc)}")
+            raise
+        steps.append(f"{label}: certified (solver status {prog.prob.status!r})")
+        return prog, X, Y, K, level, vals, dt, worst, poles
+
+    def ladder(cap: float | None, first: str):
+        try:
+            return attempt(cap, solver_options, first)
+        except InfeasibleError:
+            raise
+        except LMIError as exc:
+            best = exc.value
+            last = exc
+        if solver in _TIGHT and tight != dict(solver_options):
+            try:
+                return attempt(cap, tight, "the same with tighter solver tolerances")
+            except InfeasibleError:
+                raise
+            except LMIError as exc:
+                best = exc.value if exc.value is not None else best
+                last = exc
+        if cap is None and best is not None and np.isfinite(best) and best > 0:
+            for delta in _BOUND_STEPS:
+                level = norm_to_level((1.0 + delta) * best)
+                try:
+                    return attempt(level, tight, f"bound fixed {delta:g} above the solver's value")
+                except InfeasibleError:
+                    continue
+                except LMIError as exc:
+                    last = exc
+        raise last
+
     try:
         _check_stabilizable(verts, what)
         if backoff is not None:
-            prog = _program(dims, build, margin, None, clock)
-            _, _, level_opt, _, dt0 = _run(prog, solver, solver_options, what, clock, level_to_norm)
-            extra["optimum"] = level_to_norm(level_opt)
+            prog_opt, _, _, _, level_opt, _, dt0, _, _ = ladder(None, "the optimum")
+            opt = level_to_norm(level_opt)
+            extra["optimum"] = opt
             extra["solve_time_optimum"] = dt0
-            cap = norm_to_level((1.0 + backoff) * level_to_norm(level_opt))
+            cap = norm_to_level((1.0 + backoff) * opt)
         elif bound is not None:
             cap = norm_to_level(bound)
         else:
             cap = None
-        prog = _program(dims, build, margin, cap, clock)
-        X, Y, level, vals, dt = _run(prog, solver, solver_options, what, clock, level_to_norm)
+        label = "the optimum" if cap is None else "the requested bound"
+        try:
+            prog, X, Y, K, level, vals, dt, worst, poles = ladder(cap, label)
+        except InfeasibleError:
+            raise
+        except LMIError as exc:
+            if cap is None:
+                raise _no_design(what, None, exc, steps) from None
+            # Is the bound below what can be reached at all? Solve for the optimum.
+            try:
+                _, _, _, _, lv, _, _, _, _ = ladder(None, "the optimum, to compare")
+                reach: float | None = level_to_norm(lv)
+            except LMIError as exc2:
+                reach = exc2.value
+            asked = level_to_norm(cap)
+            if reach is not None and np.isfinite(reach) and asked < reach * (1 - 1e-6):
+                raise InfeasibleError(
+                    f"{what}: infeasible: the requested bound {asked:.6g} is below the optimum "
+                    f"{reach:.6g}, so no design meets it; ask for a bound of at least "
+                    f"{reach * 1.01:.4g} (or pass backoff=0.01 instead of bound=)",
+                    status="infeasible", value=reach,
+                ) from None
+            raise _no_design(what, asked, exc, steps) from None
         extra["solve_time"] = dt
         extra.update(vals)
-        X, K, worst, poles = _certify(what, verts, numeric, X, Y, vals, margin, level_to_norm(level), clock)
     except LMIError as exc:
         exc.timings = clock.timings()
+        exc.steps = tuple(steps)
         raise
     if cap is not None:
         extra["level_cap"] = level_to_norm(cap)
+    extra["steps"] = tuple(steps)
     return Synthesis(
         K=K,
         norm=level_to_norm(level),
@@ -626,6 +722,23 @@ def _synthesize(spec: _Spec, *, bound: float | None, backoff: float | None, marg
         extra=extra,
         timings=clock.timings(),
     )
+
+
+def _no_design(what: str, asked: float | None, exc: LMIError, steps: list[str]) -> LMIError:
+    """The error a reader gets when no step of the ladder certified a design."""
+    best = exc.value
+    goal = "the optimum" if asked is None else f"the bound {asked:.6g}"
+    reached = f"; the solver's best value was {best:.6g} (not certified)" if best else ""
+    err = type(exc)(
+        f"{what}: no certified design for {goal}{reached}: {_reason(exc)}. Tried: "
+        + "; ".join(steps)
+        + ". What to try: ask for a bound a little above the solver's value (bound=, or "
+        "backoff=0.01 for 1 % above the optimum), or give the states, inputs and outputs "
+        "similar magnitudes (units), or another solver (solver='SCS' with "
+        "solver_options={'eps': 1e-9}).",
+        status=exc.status, value=exc.value, worst_lmi_eig=exc.worst_lmi_eig,
+    )
+    return err
 
 
 def _sweep(spec: _Spec, parameter: cp.Parameter, values: Sequence[float], to_parameter: Callable[[float], float],
@@ -648,11 +761,23 @@ def _sweep(spec: _Spec, parameter: cp.Parameter, values: Sequence[float], to_par
             raise RuntimeError(f"{what}: the parametrized problem is not DPP")
         for value in values:
             parameter.value = to_parameter(value)
-            X, Y, level, vals, dt = _run(prog, solver, solver_options, f"{what} at {name} = {value:g}", clock,
-                                         level_to_norm)
-            vals[name] = value
-            X, K, worst, poles = _certify(f"{what} at {name} = {value:g}", verts, numeric, X, Y, vals, margin,
-                                          level_to_norm(level), clock)
+            try:
+                X, Y, level, vals, dt = _run(prog, solver, solver_options, f"{what} at {name} = {value:g}",
+                                             clock, level_to_norm)
+                vals[name] = value
+                X, K, worst, poles = _certify(f"{what} at {name} = {value:g}", verts, numeric, X, Y, vals,
+                                              margin, level_to_norm(level), clock)
+            except InfeasibleError:
+                raise
+            except LMIError:
+                # this point alone through the single-synthesis ladder (a new problem,
+                # built with the parameter at this value)
+                res = _synthesize(spec, bound=None, backoff=None, margin=margin, solver=solver,
+                                  solver_options=solver_options)
+                res.extra[name] = value
+                out.append(res)
+                clock = _Clock()
+                continue
             out.append(Synthesis(
                 K=K, norm=level_to_norm(level), X=X, Y=np.asarray(Y), kind=kind, status=prog.prob.status,
                 solver=solver, margin=margin, worst_lmi_eig=worst, closed_loop_poles=poles,

@@ -1,5 +1,7 @@
 """Tests of helpers.lmi against Riccati optima and norms recomputed without cvxpy."""
 
+import re
+
 import numpy as np
 import pytest
 import scipy.linalg as sla
@@ -85,8 +87,13 @@ def test_design_at_a_chosen_bound():
     assert res.norm <= 1.5 * opt * (1 + 1e-7)
     Acl = p.A + p.B1 @ res.K
     assert not hamiltonian_has_axis_eig(Acl, p.B2, p.C + p.D @ res.K, _d11(p), 1.5 * opt * (1 + 1e-6))
-    with pytest.raises(InfeasibleError, match="infeasible"):
+    with pytest.raises(InfeasibleError, match="infeasible") as info:
         hinf_state_feedback(p.A, p.B1, p.B2, p.C, _d11(p), p.D, bound=0.9 * opt)
+    # in the reader's terms: the bound asked for, and the optimum it is below
+    msg = str(info.value)
+    if "below the optimum" in msg:  # (a solver that reports infeasibility itself says so)
+        asked, reach = map(float, re.findall(r"bound ([0-9.]+) is below the optimum ([0-9.]+)", msg)[0])
+        assert asked == pytest.approx(0.9 * opt, rel=1e-5) and reach == pytest.approx(opt, rel=1e-4)
     h2opt, _ = h2_optimum(p)
     r2 = h2_state_feedback(p.A, p.B1, p.B2, p.C, p.D, bound=1.2 * h2opt)
     assert h2_norm(p.A + p.B1 @ r2.K, p.B2, p.C + p.D @ r2.K) <= 1.2 * h2opt * (1 + 1e-7)
@@ -363,7 +370,7 @@ def test_solver_options_reach_the_solver():
     # SCS with a loose tolerance: "optimal" only to 1e-2, so the strict check (margin 1e-7) must refuse the
     # point; the exception keeps the unverified value and the failing eigenvalue for diagnosis
     opt, _ = h2_optimum(p)
-    with pytest.raises(VerificationError, match="do not satisfy the LMIs strictly") as info:
+    with pytest.raises(VerificationError, match="fails the independent check") as info:
         h2_state_feedback(p.A, p.B1, p.B2, p.C, p.D, solver="SCS", solver_options={"eps_abs": 1e-2, "eps_rel": 1e-2})
     assert info.value.worst_lmi_eig >= 0 and info.value.status == cp.OPTIMAL
     assert info.value.value == pytest.approx(opt, rel=5e-2)
@@ -461,3 +468,16 @@ def test_mixed_sweep_rejects_bad_bounds():
     for bad, msg in (([], r"h2_bounds must be a non-empty"), ([2.0, 0.0], r"h2_bounds\[1\] must be a positive")):
         with pytest.raises(ValueError, match=msg):
             mixed_hinf_h2_sweep(p.A, p.B1, p.B2, p.C, _d11(p), p.D, p.C, p.D, bad)
+
+
+def test_ladder_records_its_steps_and_is_idle_when_the_first_solve_passes():
+    p = PLANTS[1]
+    res = hinf_state_feedback(p.A, p.B1, p.B2, p.C, _d11(p), p.D, backoff=0.05)
+    assert len(res.extra["steps"]) == 2 and all("certified" in s for s in res.extra["steps"])
+    # a solver stopped early at every rung: the error lists every step tried
+    with pytest.raises(LMIError) as info:
+        hinf_state_feedback(p.A, p.B1, p.B2, p.C, _d11(p), p.D, solver_options={"max_iter": 3})
+    steps = info.value.steps
+    assert steps[0].startswith("the optimum: not certified")
+    assert any("tighter solver tolerances" in s for s in steps)
+    assert "What to try" in str(info.value)

@@ -1,4 +1,4 @@
-"""book/_ext/executed_notebooks.py: the book only ever shows notebooks whose every cell ran.
+"""book/_ext/executed_notebooks.py: the book only shows notebooks whose every cell ran.
 
 Two tiny notebooks, one good and one whose second cell raises, go through both paths
 that write executed copies: nbval with the plugin (what ``make test-notebooks`` runs)
@@ -101,8 +101,8 @@ def test_nbval_plugin_keeps_outputs_of_passing_notebooks_only(notebooks) -> None
 
 
 def test_plain_nbval_writes_nothing(monkeypatch, tmp_path: Path) -> None:
-    # Without CN_EXECUTED_DIR (a reader's own `pytest --nbval-lax`) no cell has a target,
-    # so none of the hooks writes or deletes anything.
+    # Without CN_EXECUTED_DIR (a reader's own `pytest --nbval-lax`) no cell has a
+    # target, so none of the hooks writes or deletes anything.
     sys.path.insert(0, str(EXT))
     try:
         import executed_notebooks as plugin

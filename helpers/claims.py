@@ -133,9 +133,12 @@ def _fmt(x: Any, unit: str = "") -> str:
     suffix = f" {unit}" if unit else ""
     if isinstance(x, str):
         return x
-    arr = np.asarray(x)
-    if arr.dtype == object:
+    try:
+        arr = np.asarray(x)
+    except ValueError:  # ragged sequences
         return repr(x)
+    if arr.dtype.kind in "OUSV":  # objects, strings, bytes: shown as written
+        return repr(x) if not isinstance(x, np.ndarray) else repr(x.tolist())
     if arr.ndim == 0:
         return _fmt_number(arr.item()) + suffix
     if arr.size <= 6:

@@ -32,6 +32,8 @@ def _fresh():
         (2.0, {"at_least": 2.0}, True),
         ("saddle", {"equals": "saddle"}, True),
         ("node", {"equals": "saddle"}, False),
+        (["saddle", "node"], {"equals": ["saddle", "node"]}, True),
+        (np.array(["saddle", "focus"]), {"equals": ["saddle", "node"]}, False),
         (True, {}, True),
         (False, {}, False),
         (np.array([True, False]), {}, False),

@@ -110,13 +110,21 @@ def apply_edit(nb: nbformat.NotebookNode, edit: Edit) -> nbformat.NotebookNode:
     return new
 
 
+def _is_picture(output: dict) -> bool:
+    """An image output, or a kernel-free player/explorer (HTML with embedded frames)."""
+    data = output.get("data", {})
+    if "image/png" in data or "image/svg+xml" in data:
+        return True
+    return "data:image/png;base64," in str(data.get("text/html", ""))
+
+
 def _images(nb: nbformat.NotebookNode) -> int:
     return sum(
         1
         for c in nb.cells
         if c.cell_type == "code"
         for o in c.get("outputs", [])
-        if "image/png" in o.get("data", {}) or "image/svg+xml" in o.get("data", {})
+        if _is_picture(o)
     )
 
 

@@ -133,7 +133,9 @@ _STATE = """() => {
       count: cell.model.executionCount,
       errors: outs.filter(o => o.output_type === 'error')
                   .map(o => o.ename + ': ' + o.evalue),
-      images: outs.filter(o => o.data && o.data['image/png']).length,
+      images: outs.filter(o => o.data && (o.data['image/png'] ||
+                  String(o.data['text/html'] || '').includes('data:image/png;base64,')))
+                  .length,
       notes: outs.filter(o => o.data && String(o.data['text/html'] || '')
                   .includes('does not hold for your parameters')).length,
     });

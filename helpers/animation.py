@@ -51,7 +51,14 @@ from matplotlib import rc_context
 if TYPE_CHECKING:  # IPython is imported only when to_html runs
     from IPython.display import HTML
 
-__all__ = ["AnimationBudgetError", "AnimationError", "MODES", "frames_for", "freeze_background", "to_html"]
+__all__ = [
+    "AnimationBudgetError",
+    "AnimationError",
+    "MODES",
+    "frames_for",
+    "freeze_background",
+    "to_html",
+]
 
 #: What the player does at the last frame: stop, start again, or play backwards.
 MODES: tuple[str, ...] = ("once", "loop", "reflect")
@@ -59,7 +66,9 @@ MODES: tuple[str, ...] = ("once", "loop", "reflect")
 # The off-site style sheet matplotlib's HTML player links to, and the Font
 # Awesome 4 icons it expects from it, replaced by Unicode symbols (each
 # button also has a title and an aria-label, which stay as they are).
-_CDN_LINK = re.compile(r"<link[^>]*href=\"https?://[^\"]*font-awesome[^\"]*\"[^>]*>\s*", re.IGNORECASE)
+_CDN_LINK = re.compile(
+    r"<link[^>]*href=\"https?://[^\"]*font-awesome[^\"]*\"[^>]*>\s*", re.IGNORECASE
+)
 _ICON = re.compile(r"<i class=\"fa ([a-z\- ]+)\"></i>")
 _GLYPHS = {
     "fa-minus": "\u2212",  # − decrease speed
@@ -87,15 +96,23 @@ def _positive(name: str, value: Any, *, upper: float = math.inf) -> float:
     try:
         x = float(value)
     except (TypeError, ValueError):
-        raise AnimationError(f"{name} must be a positive number; got {value!r}") from None
+        raise AnimationError(
+            f"{name} must be a positive number; got {value!r}"
+        ) from None
     if not (0.0 < x <= upper) or isinstance(value, bool):
         bound = f" and at most {upper:g}" if math.isfinite(upper) else ""
-        raise AnimationError(f"{name} must be a positive finite number{bound}; got {value!r}")
+        raise AnimationError(
+            f"{name} must be a positive finite number{bound}; got {value!r}"
+        )
     return x
 
 
 def _count(name: str, value: Any, minimum: int) -> int:
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or value < minimum:
+    if (
+        isinstance(value, (bool, np.bool_))
+        or not isinstance(value, (int, np.integer))
+        or value < minimum
+    ):
         raise AnimationError(f"{name} must be an integer >= {minimum}; got {value!r}")
     return int(value)
 
@@ -153,14 +170,20 @@ def frames_for(t: Any, n: int) -> np.ndarray:
     try:
         tt = np.asarray(t, dtype=float)
     except (TypeError, ValueError):
-        raise AnimationError(f"t must be a 1-D array of times; got {type(t).__name__}") from None
+        raise AnimationError(
+            f"t must be a 1-D array of times; got {type(t).__name__}"
+        ) from None
     if tt.ndim != 1 or tt.size < 2:
-        raise AnimationError(f"t must be a 1-D grid with at least 2 points; got shape {tt.shape}")
+        raise AnimationError(
+            f"t must be a 1-D grid with at least 2 points; got shape {tt.shape}"
+        )
     if not np.all(np.isfinite(tt)) or np.any(np.diff(tt) <= 0):
         raise AnimationError("t must be finite and strictly increasing")
     n = _count("n", n, 2)
     if n > tt.size:
-        raise AnimationError(f"n must be at most len(t) = {tt.size} (one frame per sample at most); got {n}")
+        raise AnimationError(
+            f"n must be at most len(t) = {tt.size} (one frame per sample at most); got {n}"
+        )
     target = np.linspace(tt[0], tt[-1], n)
     right = np.clip(np.searchsorted(tt, target), 1, tt.size - 1)
     left = right - 1
@@ -211,11 +234,15 @@ def freeze_background(fig: Any, moving: Any = ()) -> np.ndarray:
     from matplotlib.figure import Figure
 
     if not isinstance(fig, Figure):
-        raise AnimationError(f"fig must be a matplotlib Figure; got {type(fig).__name__}")
+        raise AnimationError(
+            f"fig must be a matplotlib Figure; got {type(fig).__name__}"
+        )
     moving = list(moving)
     stray = [a for a in moving if getattr(a, "figure", None) is not fig]
     if stray:
-        raise AnimationError(f"moving holds {len(stray)} artist(s) not in fig, e.g. {stray[0]!r}")
+        raise AnimationError(
+            f"moving holds {len(stray)} artist(s) not in fig, e.g. {stray[0]!r}"
+        )
     for a in moving:
         a.set_visible(False)
     fig.canvas.draw()  # lays the figure out with its engine ...
@@ -223,7 +250,11 @@ def freeze_background(fig: Any, moving: Any = ()) -> np.ndarray:
     fig.canvas.draw()
     background = np.asarray(fig.canvas.buffer_rgba()).copy()
     keep = set(map(id, moving))
-    still = [c for ax in fig.axes for c in ax.get_children()] + list(fig.legends) + list(fig.texts)
+    still = (
+        [c for ax in fig.axes for c in ax.get_children()]
+        + list(fig.legends)
+        + list(fig.texts)
+    )
     for a in still:
         if id(a) not in keep:
             a.set_visible(False)
@@ -302,14 +333,20 @@ def to_html(
     (3, False)
     """
     if not isinstance(anim, _mpl_animation.Animation):
-        raise TypeError(f"anim must be a matplotlib.animation.Animation; got {type(anim).__name__}")
+        raise TypeError(
+            f"anim must be a matplotlib.animation.Animation; got {type(anim).__name__}"
+        )
     import matplotlib.pyplot as plt
 
     fig = anim._fig  # matplotlib has no public accessor for the animation's figure
     try:
         max_frames = _count("max_frames", max_frames, 1)
         max_mb = _positive("max_mb", max_mb)
-        rate = _positive("fps", fps, upper=1000.0) if fps is not None else 1000.0 / getattr(anim, "_interval", 200)
+        rate = (
+            _positive("fps", fps, upper=1000.0)
+            if fps is not None
+            else 1000.0 / getattr(anim, "_interval", 200)
+        )
         dots = _positive("dpi", dpi) if dpi is not None else fig.dpi
         if mode not in MODES:
             raise AnimationError(f"mode must be one of {MODES}; got {mode!r}")
@@ -332,7 +369,9 @@ def to_html(
         # (layout=None with these two rcParams off removes the engine, and keeps
         # it removed when savefig restores the figure's engine after a frame.)
         def no_layout() -> Any:
-            return rc_context({"figure.autolayout": False, "figure.constrained_layout.use": False})
+            return rc_context(
+                {"figure.autolayout": False, "figure.constrained_layout.use": False}
+            )
 
         if fig.get_layout_engine() is not None:
             fig.canvas.draw()
@@ -346,7 +385,9 @@ def to_html(
         try:
             with tempfile.TemporaryDirectory() as tmp, no_layout():
                 path = Path(tmp, "player.html")
-                writer = _mpl_animation.HTMLWriter(fps=rate, embed_frames=True, default_mode=mode, embed_limit=max_mb)
+                writer = _mpl_animation.HTMLWriter(
+                    fps=rate, embed_frames=True, default_mode=mode, embed_limit=max_mb
+                )
                 anim.save(str(path), writer=writer, dpi=dots)
                 html = path.read_text(encoding="utf-8")
         finally:

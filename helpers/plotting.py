@@ -45,35 +45,37 @@ OKABE_ITO: Final[tuple[str, ...]] = (
 )
 
 #: The rcParams :func:`style` applies (read-only).
-BOOK_RC: Final[MappingProxyType[str, Any]] = MappingProxyType({
-    # Opaque white everywhere, so a dark theme cannot show through.
-    "figure.facecolor": "white",
-    "figure.edgecolor": "white",
-    "axes.facecolor": "white",
-    "savefig.facecolor": "white",
-    "savefig.edgecolor": "white",
-    "savefig.transparent": False,
-    "legend.facecolor": "white",
-    # Black ink, whatever a theme may have set.
-    "text.color": "black",
-    "axes.labelcolor": "black",
-    "axes.edgecolor": "black",
-    "xtick.color": "black",
-    "ytick.color": "black",
-    # Grid, font, colours.
-    "axes.grid": True,
-    "grid.color": "#b0b0b0",
-    "grid.linestyle": "-",
-    "grid.linewidth": 0.6,
-    "grid.alpha": 0.6,
-    "font.size": 11.0,
-    "lines.linewidth": 1.8,
-    "axes.prop_cycle": cycler(color=list(OKABE_ITO)),
-    # Size and layout.
-    "figure.figsize": (7.0, 4.0),
-    "figure.dpi": 100.0,
-    "figure.constrained_layout.use": True,
-})
+BOOK_RC: Final[MappingProxyType[str, Any]] = MappingProxyType(
+    {
+        # Opaque white everywhere, so a dark theme cannot show through.
+        "figure.facecolor": "white",
+        "figure.edgecolor": "white",
+        "axes.facecolor": "white",
+        "savefig.facecolor": "white",
+        "savefig.edgecolor": "white",
+        "savefig.transparent": False,
+        "legend.facecolor": "white",
+        # Black ink, whatever a theme may have set.
+        "text.color": "black",
+        "axes.labelcolor": "black",
+        "axes.edgecolor": "black",
+        "xtick.color": "black",
+        "ytick.color": "black",
+        # Grid, font, colours.
+        "axes.grid": True,
+        "grid.color": "#b0b0b0",
+        "grid.linestyle": "-",
+        "grid.linewidth": 0.6,
+        "grid.alpha": 0.6,
+        "font.size": 11.0,
+        "lines.linewidth": 1.8,
+        "axes.prop_cycle": cycler(color=list(OKABE_ITO)),
+        # Size and layout.
+        "figure.figsize": (7.0, 4.0),
+        "figure.dpi": 100.0,
+        "figure.constrained_layout.use": True,
+    }
+)
 
 
 @contextlib.contextmanager

@@ -35,7 +35,9 @@ from helpers.plotting import style  # noqa: E402
 
 # Animations that a failing to_html never draws make matplotlib warn when they are
 # garbage-collected; that is expected here.
-pytestmark = pytest.mark.filterwarnings("ignore:Animation was deleted without rendering anything:UserWarning")
+pytestmark = pytest.mark.filterwarnings(
+    "ignore:Animation was deleted without rendering anything:UserWarning"
+)
 
 FRAME = re.compile(r'frames\[(\d+)\] = "data:image/png;base64,(.*?)"', re.DOTALL)
 
@@ -47,9 +49,13 @@ def _close_figures() -> Iterator[None]:
     gc.collect()  # collect undrawn animations now, while the warning filter above applies
 
 
-def moving_dot(n: int = 4, *, constrained: bool = False) -> tuple[plt.Figure, FuncAnimation, Callable]:
+def moving_dot(
+    n: int = 4, *, constrained: bool = False
+) -> tuple[plt.Figure, FuncAnimation, Callable]:
     """A dot that moves along the diagonal; frame k (= update(k)) draws it at x = y = k."""
-    fig, ax = plt.subplots(figsize=(1.5, 1.5), dpi=40, layout="constrained" if constrained else None)
+    fig, ax = plt.subplots(
+        figsize=(1.5, 1.5), dpi=40, layout="constrained" if constrained else None
+    )
     ax.set(xlim=(-1, n), ylim=(-1, n))
     (dot,) = ax.plot([], [], "o", color="k", markersize=8)
 
@@ -64,13 +70,20 @@ def embedded_frames(html: str) -> list[np.ndarray]:
     """The PNG frames of a player, decoded, in the order of their index."""
     found = sorted((int(k), data) for k, data in FRAME.findall(html))
     assert [k for k, _ in found] == list(range(len(found)))
-    return [mimage.imread(io.BytesIO(base64.b64decode(data.replace("\\\n", ""))), format="png") for _, data in found]
+    return [
+        mimage.imread(
+            io.BytesIO(base64.b64decode(data.replace("\\\n", ""))), format="png"
+        )
+        for _, data in found
+    ]
 
 
 # ------------------------------------------------------------------ to_html
 
 
-@pytest.mark.parametrize("constrained", [False, True], ids=["no-layout", "constrained-layout"])
+@pytest.mark.parametrize(
+    "constrained", [False, True], ids=["no-layout", "constrained-layout"]
+)
 def test_every_frame_is_the_figure_as_drawn_for_that_frame(constrained):
     n = 4
     fig, anim, _ = moving_dot(n, constrained=constrained)
@@ -89,7 +102,9 @@ def test_every_frame_is_the_figure_as_drawn_for_that_frame(constrained):
         fig2.savefig(buf, format="png", dpi=fig2.dpi)
         expected = mimage.imread(io.BytesIO(buf.getvalue()), format="png")
         assert frames[k].shape == expected.shape
-        assert np.array_equal(frames[k], expected), f"frame {k} differs from the figure drawn for frame {k}"
+        assert np.array_equal(frames[k], expected), (
+            f"frame {k} differs from the figure drawn for frame {k}"
+        )
     # and the dot does move: consecutive frames differ
     assert all(not np.array_equal(a, b) for a, b in zip(frames, frames[1:]))
 
@@ -107,7 +122,10 @@ def test_figure_is_closed_so_no_static_copy_is_shown():
 )
 def test_budget_errors_also_close_the_figure(kwargs, match, caplog):
     fig, anim, _ = moving_dot(4)
-    with caplog.at_level(logging.WARNING), pytest.raises(AnimationBudgetError, match=match):
+    with (
+        caplog.at_level(logging.WARNING),
+        pytest.raises(AnimationBudgetError, match=match),
+    ):
         to_html(anim, fps=5, **kwargs)
     assert not plt.fignum_exists(fig.number)
     # matplotlib's own "frames will be dropped" warning is replaced by the error
@@ -117,7 +135,9 @@ def test_budget_errors_also_close_the_figure(kwargs, match, caplog):
 def test_frame_budget_is_checked_before_drawing_and_stops_endless_frames():
     fig, ax = plt.subplots(figsize=(1, 1), dpi=20)
     calls = []
-    anim = FuncAnimation(fig, lambda k: calls.append(k), frames=None, cache_frame_data=False)
+    anim = FuncAnimation(
+        fig, lambda k: calls.append(k), frames=None, cache_frame_data=False
+    )
     calls.clear()  # FuncAnimation draws frame 0 when it is created
     with pytest.raises(AnimationBudgetError, match="max_frames = 10"):
         to_html(anim, max_frames=10, fps=5)
@@ -132,7 +152,9 @@ def test_exactly_max_frames_is_allowed():
 def test_player_is_offline_with_text_buttons():
     _, anim, _ = moving_dot()
     html = to_html(anim, fps=5).data
-    assert not re.search(r"(https?:)?//[a-z0-9.-]+\.[a-z]{2,}/", html, re.IGNORECASE), "off-site URL in the player"
+    assert not re.search(r"(https?:)?//[a-z0-9.-]+\.[a-z]{2,}/", html, re.IGNORECASE), (
+        "off-site URL in the player"
+    )
     assert "font-awesome" not in html and 'class="fa' not in html
     buttons = re.findall(r"<button[^>]*>\s*([^<]*?)\s*</button>", html)
     assert len(buttons) == 9 and all(buttons), buttons
@@ -142,14 +164,18 @@ def test_player_is_offline_with_text_buttons():
 def test_fps_sets_the_players_frame_interval(fps):
     _, anim, _ = moving_dot(2)
     html = to_html(anim, fps=fps).data
-    (interval,) = re.findall(r"new Animation\(frames, img_id, slider_id, ([0-9.]+),", html)
+    (interval,) = re.findall(
+        r"new Animation\(frames, img_id, slider_id, ([0-9.]+),", html
+    )
     assert float(interval) == 1000 // fps  # milliseconds between frames
 
 
 def test_default_fps_is_the_animations_interval():
     fig, ax = plt.subplots(figsize=(1, 1), dpi=20)
     anim = FuncAnimation(fig, lambda k: None, frames=2, interval=250)
-    (interval,) = re.findall(r"new Animation\(frames, img_id, slider_id, ([0-9.]+),", to_html(anim).data)
+    (interval,) = re.findall(
+        r"new Animation\(frames, img_id, slider_id, ([0-9.]+),", to_html(anim).data
+    )
     assert float(interval) == 250
 
 
@@ -197,14 +223,18 @@ def test_bad_arguments_are_named(kwargs, match):
 
 
 def test_not_an_animation_is_a_type_error():
-    with pytest.raises(TypeError, match="anim must be a matplotlib.animation.Animation"):
+    with pytest.raises(
+        TypeError, match="anim must be a matplotlib.animation.Animation"
+    ):
         to_html("not an animation")
 
 
 @pytest.mark.filterwarnings("ignore:Can not start iterating the frames:UserWarning")
 def test_one_shot_iterator_is_rejected_not_silently_empty():
     fig, ax = plt.subplots(figsize=(1, 1), dpi=20)
-    anim = FuncAnimation(fig, lambda k: None, frames=iter([0, 1, 2]), repeat=False, save_count=3)
+    anim = FuncAnimation(
+        fig, lambda k: None, frames=iter([0, 1, 2]), repeat=False, save_count=3
+    )
     with pytest.raises(AnimationError, match="one-shot iterator"):
         to_html(anim, fps=5)
 
@@ -272,7 +302,9 @@ def _scene(x_dot: float):
         fig, ax = plt.subplots(figsize=(4.0, 3.0), dpi=72)
         t = np.linspace(0.0, 1.0, 50)
         ax.plot(t, t**2, label="still curve")
-        ax.set(xlabel="x (m)", ylabel="y (m)", title="a title", xlim=(0, 1), ylim=(0, 1))
+        ax.set(
+            xlabel="x (m)", ylabel="y (m)", title="a title", xlim=(0, 1), ylim=(0, 1)
+        )
         ax.legend(loc="upper left")
         (dot,) = ax.plot([x_dot], [0.2], "o", ms=12, color="C3", zorder=5)
         stamp = fig.text(0.7, 0.02, f"x = {x_dot:.2f}")
@@ -284,7 +316,9 @@ def test_frozen_frames_equal_full_redraws_after_the_moving_artists_change():
     full = _pixels(fig)
     background = freeze_background(fig, [dot, stamp])
     assert background.shape == full.shape
-    assert np.array_equal(_pixels(fig), full), "the first frozen frame is not the full drawing"
+    assert np.array_equal(_pixels(fig), full), (
+        "the first frozen frame is not the full drawing"
+    )
     # a later frame: the moving artists change, the picture must be that of a fresh figure
     dot.set_data([0.8], [0.3])
     stamp.set_text("x = 0.80")

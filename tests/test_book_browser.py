@@ -67,20 +67,26 @@ ROOT = Path(__file__).resolve().parents[1]
 BOOK = Path(os.environ.get("CN_BOOK", ROOT / "book")).resolve()
 HTML = BOOK / "_build" / "html"
 SHOTS = BOOK / "_build" / "screenshots"
-NOTEBOOKS = ROOT / "notebooks"  # the sources (book/notebooks holds their executed copies)
+NOTEBOOKS = (
+    ROOT / "notebooks"
+)  # the sources (book/notebooks holds their executed copies)
 MATHJAX = "_static/mathjax/tex-chtml.js"
 REQUIRE = os.environ.get("CN_REQUIRE_BROWSER") == "1"
 HOST = "127.0.0.1"
 # Pages open at once. The work is CPU-bound (style, layout, MathJax): about 1 s of CPU for
 # a short page and 2-4 s for a long notebook page, 15-20 s for the whole book.
 CONCURRENCY = int(os.environ.get("CN_BROWSER_JOBS", "4"))
-PAGE_TIMEOUT = 180.0  # seconds for one page, all checks included (generous: a loaded machine)
+PAGE_TIMEOUT = (
+    180.0  # seconds for one page, all checks included (generous: a loaded machine)
+)
 VIEWPORT = {"width": 1200, "height": 1000}
 
 # Text inside these is not what a reader sees as prose: scripts and styles, MathJax's
 # output (its hidden MathML copy included) and code, which may legitimately contain
 # "$" or "\\begin{".
-NOT_PROSE = "script, style, noscript, template, textarea, pre, code, kbd, samp, mjx-container"
+NOT_PROSE = (
+    "script, style, noscript, template, textarea, pre, code, kbd, samp, mjx-container"
+)
 # TeX that MathJax should have consumed. \( \) \[ \] are what Sphinx/myst-nb emit
 # around math; $$ and $...$ are what a Markdown cell contains if dollarmath did not
 # parse it; \begin{...} is an environment left over.
@@ -173,7 +179,17 @@ class _Static(HTMLParser):
             self.assets.append((tag, a["src"]))
         elif tag == "link" and a.get("href"):
             rel = a.get("rel", "").lower()
-            if any(r in rel for r in ("stylesheet", "preload", "icon", "modulepreload", "prefetch", "manifest")):
+            if any(
+                r in rel
+                for r in (
+                    "stylesheet",
+                    "preload",
+                    "icon",
+                    "modulepreload",
+                    "prefetch",
+                    "manifest",
+                )
+            ):
                 self.assets.append((f"link rel={rel}", a["href"]))
         elif tag in ("img", "iframe", "audio", "video", "source", "embed", "object"):
             for key in ("src", "data"):
@@ -196,7 +212,9 @@ def _static(path: Path) -> _Static:
 
 
 def _offsite(url: str | None) -> bool:
-    return bool(url) and url.strip().lower().startswith(("http:", "https:", "//", "ftp:", "ws:", "wss:"))
+    return bool(url) and url.strip().lower().startswith(
+        ("http:", "https:", "//", "ftp:", "ws:", "wss:")
+    )
 
 
 # ------------------------------------------------------- what the browser sees
@@ -317,18 +335,28 @@ class Visit:
     error: str | None = None  # the page could not be opened or checked at all
     report: dict = field(default_factory=dict)
     requests: list[str] = field(default_factory=list)
-    failed: list[str] = field(default_factory=list)  # local requests that failed (status or network error)
-    console: list[str] = field(default_factory=list)  # console errors and uncaught exceptions
+    failed: list[str] = field(
+        default_factory=list
+    )  # local requests that failed (status or network error)
+    console: list[str] = field(
+        default_factory=list
+    )  # console errors and uncaught exceptions
     screenshot: Path | None = None
     seconds: float = 0.0
-    phases: dict = field(default_factory=dict)  # seconds spent loading, checking, screenshotting
+    phases: dict = field(
+        default_factory=dict
+    )  # seconds spent loading, checking, screenshotting
 
 
 def _is_local(url: str, port: int) -> bool:
     parts = urlsplit(url)
     if parts.scheme in ("data", "blob", "about", "chrome-error"):
         return True
-    return parts.scheme in ("http", "https") and parts.hostname == HOST and parts.port == port
+    return (
+        parts.scheme in ("http", "https")
+        and parts.hostname == HOST
+        and parts.port == port
+    )
 
 
 async def _screenshot(context, page, path: Path, height: int) -> None:
@@ -337,9 +365,22 @@ async def _screenshot(context, page, path: Path, height: int) -> None:
     full-page screenshot on 20 000-pixel pages."""
     try:
         cdp = await context.new_cdp_session(page)
-        clip = {"x": 0, "y": 0, "width": VIEWPORT["width"], "height": max(height, VIEWPORT["height"]), "scale": 1}
-        shot = await cdp.send("Page.captureScreenshot", {
-            "format": "png", "captureBeyondViewport": True, "optimizeForSpeed": True, "clip": clip})
+        clip = {
+            "x": 0,
+            "y": 0,
+            "width": VIEWPORT["width"],
+            "height": max(height, VIEWPORT["height"]),
+            "scale": 1,
+        }
+        shot = await cdp.send(
+            "Page.captureScreenshot",
+            {
+                "format": "png",
+                "captureBeyondViewport": True,
+                "optimizeForSpeed": True,
+                "clip": clip,
+            },
+        )
         await cdp.detach()
         path.write_bytes(base64.b64decode(shot["data"]))
     except Exception:  # noqa: BLE001 - an older browser: the portable way
@@ -356,13 +397,33 @@ async def _visit(browser, base: str, port: int, page_name: str, semaphore) -> Vi
         try:
             page = await context.new_page()
             context.on("request", lambda r: visit.requests.append(r.url))
-            context.on("requestfailed", lambda r: visit.failed.append(f"{r.url} ({r.failure})")
-                       if _is_local(r.url, port) else None)
-            context.on("response", lambda r: visit.failed.append(f"{r.url} (HTTP {r.status})")
-                       if r.status >= 400 and _is_local(r.url, port) else None)
-            page.on("console", lambda m: visit.console.append(f"console.{m.type}: {m.text} @ {m.location}")
-                    if m.type == "error" else None)
-            page.on("pageerror", lambda e: visit.console.append(f"uncaught exception: {e}"))
+            context.on(
+                "requestfailed",
+                lambda r: (
+                    visit.failed.append(f"{r.url} ({r.failure})")
+                    if _is_local(r.url, port)
+                    else None
+                ),
+            )
+            context.on(
+                "response",
+                lambda r: (
+                    visit.failed.append(f"{r.url} (HTTP {r.status})")
+                    if r.status >= 400 and _is_local(r.url, port)
+                    else None
+                ),
+            )
+            page.on(
+                "console",
+                lambda m: (
+                    visit.console.append(f"console.{m.type}: {m.text} @ {m.location}")
+                    if m.type == "error"
+                    else None
+                ),
+            )
+            page.on(
+                "pageerror", lambda e: visit.console.append(f"uncaught exception: {e}")
+            )
 
             async def run():
                 t = time.perf_counter()
@@ -370,7 +431,9 @@ async def _visit(browser, base: str, port: int, page_name: str, semaphore) -> Vi
                 visit.status = response.status if response else None
                 visit.phases["load"] = time.perf_counter() - t
                 t = time.perf_counter()
-                visit.report = await page.evaluate(_REPORT_JS, {"notProse": NOT_PROSE, "frameWait": 3000})
+                visit.report = await page.evaluate(
+                    _REPORT_JS, {"notProse": NOT_PROSE, "frameWait": 3000}
+                )
                 visit.phases["check"] = time.perf_counter() - t
                 t = time.perf_counter()
                 shot = SHOTS / f"{page_name}.png"
@@ -389,7 +452,9 @@ async def _visit(browser, base: str, port: int, page_name: str, semaphore) -> Vi
     return visit
 
 
-async def _visit_all(chromium: str, base: str, port: int, pages: list[str]) -> dict[str, Visit]:
+async def _visit_all(
+    chromium: str, base: str, port: int, pages: list[str]
+) -> dict[str, Visit]:
     from playwright.async_api import async_playwright
 
     args = [
@@ -409,10 +474,14 @@ async def _visit_all(chromium: str, base: str, port: int, pages: list[str]) -> d
         "--disable-quic",
     ]
     async with async_playwright() as pw:
-        browser = await pw.chromium.launch(executable_path=chromium, headless=True, args=args)
+        browser = await pw.chromium.launch(
+            executable_path=chromium, headless=True, args=args
+        )
         try:
             semaphore = asyncio.Semaphore(CONCURRENCY)
-            visits = await asyncio.gather(*(_visit(browser, base, port, p, semaphore) for p in pages))
+            visits = await asyncio.gather(
+                *(_visit(browser, base, port, p, semaphore) for p in pages)
+            )
         finally:
             await browser.close()
     return {v.page: v for v in visits}
@@ -430,7 +499,10 @@ class _Quiet(http.server.SimpleHTTPRequestHandler):
         # Chromium asks every site for /favicon.ico by itself (not the page: Playwright
         # does not see that request). The book has none; answer "no content" rather than
         # a 404 that the browser would report as a console error of the page.
-        if urlsplit(self.path).path == "/favicon.ico" and not Path(self.translate_path(self.path)).is_file():
+        if (
+            urlsplit(self.path).path == "/favicon.ico"
+            and not Path(self.translate_path(self.path)).is_file()
+        ):
             self.send_response(204)
             self.end_headers()
             return
@@ -443,14 +515,20 @@ class _Quiet(http.server.SimpleHTTPRequestHandler):
 @pytest.fixture(scope="session")
 def built() -> Path:
     if not (HTML / "index.html").is_file() or _index_docnames(HTML) is None:
-        _unavailable(f"the book is not built ({HTML / 'index.html'} or searchindex.js missing; run `make book`)")
+        _unavailable(
+            f"the book is not built ({HTML / 'index.html'} or searchindex.js missing; run `make book`)"
+        )
     return HTML
 
 
 @pytest.fixture(scope="session")
 def chromium() -> str:
-    candidates = [os.environ.get("CN_CHROMIUM"), "/usr/bin/chromium", shutil.which("chromium"),
-                  shutil.which("chromium-browser")]
+    candidates = [
+        os.environ.get("CN_CHROMIUM"),
+        "/usr/bin/chromium",
+        shutil.which("chromium"),
+        shutil.which("chromium-browser"),
+    ]
     for path in candidates:
         if path and os.access(path, os.X_OK):
             return path
@@ -462,7 +540,9 @@ def playwright_available() -> None:
     try:
         import playwright.async_api  # noqa: F401
     except ImportError:
-        _unavailable("the playwright package is not installed (it is in environment.txt; `make venv`)")
+        _unavailable(
+            "the playwright package is not installed (it is in environment.txt; `make venv`)"
+        )
 
 
 @pytest.fixture(scope="session")
@@ -471,7 +551,9 @@ def server(built):
     handler = functools.partial(_Quiet, directory=str(built))
     httpd = http.server.ThreadingHTTPServer((HOST, 0), handler)
     httpd.daemon_threads = True
-    thread = threading.Thread(target=httpd.serve_forever, name="book-server", daemon=True)
+    thread = threading.Thread(
+        target=httpd.serve_forever, name="book-server", daemon=True
+    )
     thread.start()
     try:
         yield f"http://{HOST}:{httpd.server_address[1]}", httpd.server_address[1]
@@ -515,9 +597,13 @@ def visits(built, chromium, playwright_available, server) -> dict[str, Visit]:
 
 def _visit_of(visits: dict[str, Visit], page: str) -> Visit:
     if page not in visits:
-        pytest.fail(f"{page}.html was not built (listed in _toc.yml or the search index)")
+        pytest.fail(
+            f"{page}.html was not built (listed in _toc.yml or the search index)"
+        )
     visit = visits[page]
-    assert visit.error is None, f"{page}: the browser could not open or check the page: {visit.error}"
+    assert visit.error is None, (
+        f"{page}: the browser could not open or check the page: {visit.error}"
+    )
     assert visit.status == 200, f"{page}: HTTP status {visit.status} for {visit.url}"
     return visit
 
@@ -529,17 +615,27 @@ def test_every_toc_entry_and_every_notebook_has_a_page(built):
     """A notebook missing from book/_toc.yml would silently be left out of the book."""
     toc = _toc_docnames(BOOK / "_toc.yml")
     index = _index_docnames(built) or []
-    assert toc and toc[0] == "intro", f"the root of _toc.yml should be the front page intro; got {toc[:1]}"
+    assert toc and toc[0] == "intro", (
+        f"the root of _toc.yml should be the front page intro; got {toc[:1]}"
+    )
     assert (built / "intro.html").is_file()
     front = _static(built / "index.html")
     if front.refresh:  # Jupyter Book writes index.html as a redirect to the root page
         assert "intro.html" in front.refresh, front.refresh
     unbuilt = [d for d in toc if not (built / f"{d}.html").is_file() or d not in index]
-    assert not unbuilt, f"_toc.yml entries without a built page (stale build? run `make book`): {unbuilt}"
+    assert not unbuilt, (
+        f"_toc.yml entries without a built page (stale build? run `make book`): {unbuilt}"
+    )
     stray = [d for d in index if d not in toc]
     assert not stray, f"built pages that _toc.yml does not list (stale build?): {stray}"
-    missing = [nb.name for nb in sorted(NOTEBOOKS.glob("*.ipynb")) if f"notebooks/{nb.stem}" not in toc]
-    assert not missing, f"notebooks without a page in the book (add them to book/_toc.yml): {missing}"
+    missing = [
+        nb.name
+        for nb in sorted(NOTEBOOKS.glob("*.ipynb"))
+        if f"notebooks/{nb.stem}" not in toc
+    ]
+    assert not missing, (
+        f"notebooks without a page in the book (add them to book/_toc.yml): {missing}"
+    )
 
 
 @pytest.mark.parametrize("page", PAGES)
@@ -555,8 +651,12 @@ def test_built_html_loads_only_local_assets(built, page):
         assert mathjax, f"{page} has math but no MathJax <script>"
     for src in mathjax:
         target = (path.parent / unquote(src.split("?")[0])).resolve()
-        assert target.is_file(), f"{page}: MathJax script {src} -> {target} does not exist"
-        assert target.as_posix().endswith(MATHJAX), f"{page}: unexpected MathJax script {src}"
+        assert target.is_file(), (
+            f"{page}: MathJax script {src} -> {target} does not exist"
+        )
+        assert target.as_posix().endswith(MATHJAX), (
+            f"{page}: unexpected MathJax script {src}"
+        )
 
 
 @pytest.mark.parametrize("page", PAGES)
@@ -565,23 +665,34 @@ def test_math_is_typeset(built, visits, page):
     r = visit.report
     source = _static(built / f"{page}.html")
     if page == "intro":
-        assert source.math >= 2, "the front page should contain inline and display math (the notation)"
+        assert source.math >= 2, (
+            "the front page should contain inline and display math (the notation)"
+        )
     problems = []
     if source.math and not r["mathjax"]:
         problems.append(f"{source.math} formulas but MathJax did not start")
-    if source.math and not any(urlsplit(u).path.endswith(MATHJAX) for u in visit.requests):
+    if source.math and not any(
+        urlsplit(u).path.endswith(MATHJAX) for u in visit.requests
+    ):
         problems.append(f"MathJax was not loaded from the book's own {MATHJAX}")
     if "mathjaxError" in r:
         problems.append(f"MathJax failed: {r['mathjaxError']}")
     if r["mathUntypeset"]:
-        problems.append(f"{len(r['mathUntypeset'])} of {r['math']} formulas not typeset: {r['mathUntypeset'][:5]}")
+        problems.append(
+            f"{len(r['mathUntypeset'])} of {r['math']} formulas not typeset: {r['mathUntypeset'][:5]}"
+        )
     if r["mjxErrors"]:
         problems.append(f"formulas that are TeX errors: {r['mjxErrors'][:5]}")
     if r["mjxUndefined"]:
-        problems.append(f"formulas with undefined TeX macros (shown in red): {r['mjxUndefined'][:5]}")
+        problems.append(
+            f"formulas with undefined TeX macros (shown in red): {r['mjxUndefined'][:5]}"
+        )
     prose = r["prose"]
-    problems += [f"raw TeX {label} in the visible text: ...{prose[max(0, m.start() - 40):m.end() + 40]!r}..."
-                 for label, pattern in RAW_TEX for m in pattern.finditer(prose)][:10]
+    problems += [
+        f"raw TeX {label} in the visible text: ...{prose[max(0, m.start() - 40) : m.end() + 40]!r}..."
+        for label, pattern in RAW_TEX
+        for m in pattern.finditer(prose)
+    ][:10]
     if r["mjx"] < source.math:
         problems.append(f"{source.math} formulas in the HTML, only {r['mjx']} typeset")
     assert not problems, f"{page}: math not typeset:\n" + "\n".join(problems)
@@ -591,18 +702,25 @@ def test_math_is_typeset(built, visits, page):
 def test_images_and_animations_load(built, visits, page):
     visit = _visit_of(visits, page)
     r = visit.report
-    broken = [f"{i['src']!r} (alt {i['alt']!r})" for i in r["images"] if not i["width"] > 0]
+    broken = [
+        f"{i['src']!r} (alt {i['alt']!r})" for i in r["images"] if not i["width"] > 0
+    ]
     assert not broken, f"{page}: images that did not load: {broken}"
     players = r["animations"]
     expected = _static(built / f"{page}.html").animations
-    assert len(players) == expected, f"{page}: {expected} animations in the HTML, {len(players)} in the page"
+    assert len(players) == expected, (
+        f"{page}: {expected} animations in the HTML, {len(players)} in the page"
+    )
     for p in players:
         name = f"{page}: animation {p['id']}"
         assert p["error"] is None, f"{name}: {p['error']}"
         assert p["frames"] > 0, f"{name} has no frames"
         assert p["embedded"] == p["frames"], (
-            f"{name}: {p['frames'] - p['embedded']} of {p['frames']} frames are not embedded images")
-        assert not p["badFrames"], f"{name}: frames that do not decode: {p['badFrames'][:10]}"
+            f"{name}: {p['frames'] - p['embedded']} of {p['frames']} frames are not embedded images"
+        )
+        assert not p["badFrames"], (
+            f"{name}: frames that do not decode: {p['badFrames'][:10]}"
+        )
         assert p["stepped"], f"{name}: the 'next frame' button did not show frame 1"
         assert p["played"], f"{name}: 'play' did not advance the animation"
 
@@ -627,16 +745,24 @@ def test_internal_links_resolve(built, visits, page):
         if target.is_dir():
             target = target / "index.html"
         if not target.is_file():
-            broken.append(f"{href!r}: {target.relative_to(built) if target.is_relative_to(built) else target} "
-                          "does not exist")
+            broken.append(
+                f"{href!r}: {target.relative_to(built) if target.is_relative_to(built) else target} "
+                "does not exist"
+            )
             continue
         anchor = unquote(parts.fragment)
         if not anchor:
             continue
-        ids = own_ids if parts.path == base.path else (_static(target).ids if target.suffix == ".html" else set())
+        ids = (
+            own_ids
+            if parts.path == base.path
+            else (_static(target).ids if target.suffix == ".html" else set())
+        )
         if anchor not in ids:
             broken.append(f"{href!r}: no id {anchor!r} in {target.relative_to(built)}")
-    assert not broken, f"{page}: broken internal links:\n" + "\n".join(sorted(set(broken))[:20])
+    assert not broken, f"{page}: broken internal links:\n" + "\n".join(
+        sorted(set(broken))[:20]
+    )
 
 
 @pytest.mark.parametrize("page", PAGES)
@@ -645,13 +771,17 @@ def test_no_request_leaves_the_machine(built, visits, page):
     port = urlsplit(visit.url).port
     offsite = sorted({u for u in visit.requests if not _is_local(u, port)})
     assert not offsite, f"{page}: requests that leave {HOST}: {offsite[:20]}"
-    assert not visit.failed, f"{page}: local requests that failed: {sorted(set(visit.failed))[:20]}"
+    assert not visit.failed, (
+        f"{page}: local requests that failed: {sorted(set(visit.failed))[:20]}"
+    )
 
 
 @pytest.mark.parametrize("page", PAGES)
 def test_no_console_error(built, visits, page):
     visit = _visit_of(visits, page)
-    assert not visit.console, f"{page}: console errors:\n" + "\n".join(visit.console[:20])
+    assert not visit.console, f"{page}: console errors:\n" + "\n".join(
+        visit.console[:20]
+    )
 
 
 @pytest.mark.parametrize("page", PAGES)
@@ -662,6 +792,12 @@ def test_screenshot_saved(built, visits, page):
     with shot.open("rb") as f:
         head = f.read(24)
     assert head[:8] == b"\x89PNG\r\n\x1a\n", f"{shot} is not a PNG"
-    width, height = int.from_bytes(head[16:20], "big"), int.from_bytes(head[20:24], "big")
-    assert width >= VIEWPORT["width"] and height >= min(VIEWPORT["height"], visit.report["height"]), (
-        f"{shot} is {width}x{height}, the page {VIEWPORT['width']}x{visit.report['height']}")
+    width, height = (
+        int.from_bytes(head[16:20], "big"),
+        int.from_bytes(head[20:24], "big"),
+    )
+    assert width >= VIEWPORT["width"] and height >= min(
+        VIEWPORT["height"], visit.report["height"]
+    ), (
+        f"{shot} is {width}x{height}, the page {VIEWPORT['width']}x{visit.report['height']}"
+    )

@@ -95,9 +95,15 @@ def test_inline_display_after_the_block_is_opaque_white() -> None:
     # print_figure); the figure made inside must still come out opaque.
     with style():
         fig = _plot()
-    corner = _png_corner(lambda buf: fig.canvas.print_figure(
-        buf, format="png", facecolor=fig.get_facecolor(),
-        edgecolor=fig.get_edgecolor(), bbox_inches="tight"))
+    corner = _png_corner(
+        lambda buf: fig.canvas.print_figure(
+            buf,
+            format="png",
+            facecolor=fig.get_facecolor(),
+            edgecolor=fig.get_edgecolor(),
+            bbox_inches="tight",
+        )
+    )
     np.testing.assert_array_equal(corner, WHITE)
 
 
@@ -118,8 +124,14 @@ def test_style_settings() -> None:
 def test_okabe_ito_palette() -> None:
     # The eight colours of Okabe & Ito (2008), in any order.
     assert {c.upper() for c in OKABE_ITO} == {
-        "#000000", "#E69F00", "#56B4E9", "#009E73",
-        "#F0E442", "#0072B2", "#D55E00", "#CC79A7",
+        "#000000",
+        "#E69F00",
+        "#56B4E9",
+        "#009E73",
+        "#F0E442",
+        "#0072B2",
+        "#D55E00",
+        "#CC79A7",
     }
     assert len(OKABE_ITO) == 8
 
@@ -151,13 +163,24 @@ def test_override_wins_over_book_style() -> None:
 @pytest.mark.parametrize(
     ("overrides", "match"),
     [
-        pytest.param({"foo.bar": 1}, r"^overrides .*unknown key 'foo\.bar'", id="unknown key"),
-        pytest.param({"font.sze": 12}, r"unknown key 'font\.sze'.*did you mean 'font\.size'",
-                     id="misspelt key"),
-        pytest.param({"font.size": "huge-ish"}, r"^overrides: 'font\.size' must be a valid",
-                     id="invalid value"),
-        pytest.param({"figure.figsize": (7, 4, 1)}, r"'figure\.figsize' must be a valid",
-                     id="invalid figsize"),
+        pytest.param(
+            {"foo.bar": 1}, r"^overrides .*unknown key 'foo\.bar'", id="unknown key"
+        ),
+        pytest.param(
+            {"font.sze": 12},
+            r"unknown key 'font\.sze'.*did you mean 'font\.size'",
+            id="misspelt key",
+        ),
+        pytest.param(
+            {"font.size": "huge-ish"},
+            r"^overrides: 'font\.size' must be a valid",
+            id="invalid value",
+        ),
+        pytest.param(
+            {"figure.figsize": (7, 4, 1)},
+            r"'figure\.figsize' must be a valid",
+            id="invalid figsize",
+        ),
     ],
 )
 def test_bad_override(overrides: dict, match: str) -> None:

@@ -51,7 +51,9 @@ def write_atomic(nb: nbformat.NotebookNode, path: Path) -> None:
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=".ipynb")
+    fd, tmp = tempfile.mkstemp(
+        dir=path.parent, prefix=f".{path.stem}.", suffix=".ipynb"
+    )
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
             nbformat.write(nb, fh)
@@ -88,6 +90,7 @@ def execute(src: Path, dst: Path) -> float:
 
 
 # --- pytest plugin: keep nbval's outputs -----------------------------------------------
+
 
 def _target(item: Any) -> Path | None:
     """Where the executed copy of ``item``'s notebook goes, or None (not an nbval cell,
@@ -128,7 +131,9 @@ def pytest_runtest_teardown(item: Any, nextitem: Any) -> None:
 
 def main(argv: list[str]) -> int:
     if len(argv) != 2:
-        print("usage: python executed_notebooks.py SRC.ipynb DST.ipynb", file=sys.stderr)
+        print(
+            "usage: python executed_notebooks.py SRC.ipynb DST.ipynb", file=sys.stderr
+        )
         return 2
     from nbclient.exceptions import CellExecutionError
 
@@ -136,7 +141,10 @@ def main(argv: list[str]) -> int:
     try:
         wall = execute(src, dst)
     except CellExecutionError as exc:
-        print(f"{src}: a cell raised, so the book is not built from it:\n{exc}", file=sys.stderr)
+        print(
+            f"{src}: a cell raised, so the book is not built from it:\n{exc}",
+            file=sys.stderr,
+        )
         return 1
     print(f"executed {src.name} in {wall:.1f} s")
     return 0

@@ -36,11 +36,14 @@ Typical use, in a notebook cell::
 
 from __future__ import annotations
 
+import html as _html
 import itertools
+import json
 import logging
 import math
 import re
 import tempfile
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -82,10 +85,40 @@ _GLYPHS = {
     "fa-plus": "+",  # increase speed
 }
 _NFRAMES = re.compile(r"var frames = new Array\((\d+)\);")
+_PLAYER_ID = re.compile(r'<img id="_anim_img([0-9a-f]+)">')
+# Keeps the image's alt and the slider's value text in step with the frame shown
+# (wraps the player's set_frame, through which every button and the slider go).
+_WORDS_JS = """
+<script>
+(function() {{
+  var uid = {uid}, n = {n}, texts = {texts}, label = {label}, tries = 0;
+  function describe(player) {{
+    var k = player.current_frame;
+    var img = document.getElementById("_anim_img" + uid);
+    var slider = document.getElementById("_anim_slider" + uid);
+    if (img && texts) img.alt = texts[k];
+    var where = label + " " + (k + 1) + " of " + n;
+    if (slider) slider.setAttribute("aria-valuetext", where);
+  }}
+  function hook() {{
+    var player = window["anim" + uid];
+    if (!player) {{ if (tries++ < 500) setTimeout(hook, 10); return; }}
+    var setFrame = player.set_frame;
+    player.set_frame = function(frame) {{
+      setFrame.call(this, frame);
+      describe(this);
+    }};
+    describe(player);
+  }}
+  setTimeout(hook, 0);
+}})();
+</script>
+"""
 
 
 class AnimationError(ValueError):
-    """Invalid argument to :func:`to_html` or :func:`frames_for` (the message names it)."""
+    """Invalid argument to :func:`to_html` or :func:`frames_for` (the message
+    names it)."""
 
 
 class AnimationBudgetError(AnimationError):
@@ -182,7 +215,8 @@ def frames_for(t: Any, n: int) -> np.ndarray:
     n = _count("n", n, 2)
     if n > tt.size:
         raise AnimationError(
-            f"n must be at most len(t) = {tt.size} (one frame per sample at most); got {n}"
+            f"n must be at most len(t) = {tt.size} (one frame per sample at most); "
+            f"got {n}"
         )
     target = np.linspace(tt[0], tt[-1], n)
     right = np.clip(np.searchsorted(tt, target), 1, tt.size - 1)
@@ -191,7 +225,8 @@ def frames_for(t: Any, n: int) -> np.ndarray:
     if np.any(np.diff(idx) <= 0):
         k = int(np.flatnonzero(np.diff(idx) <= 0)[0])
         raise AnimationError(
-            f"t is too coarse near t = {target[k]:g} for n = {n} frames: two frame times share the sample "
+            f"t is too coarse near t = {target[k]:g} for n = {n} frames: two frame "
+            "times share the sample "
             f"t[{idx[k]}] = {tt[idx[k]]:g}; use fewer frames or a finer grid there"
         )
     return idx.astype(int)
@@ -272,7 +307,11 @@ def to_html(
     max_mb: float = 8.0,
     dpi: float | None = None,
     mode: str = "loop",
-) -> "HTML":
+    alt: str | None = None,
+    frame_alt: Sequence[str] | Callable[[int], str] | None = None,
+    name: str | None = None,
+    slider_label: str = "Frame",
+) -> HTML:
     """Render an animation into a player that runs in a static HTML page.
 
     Every frame is drawn now and embedded as a PNG image in a JavaScript
@@ -304,6 +343,23 @@ def to_html(
         (e.g. 72) to make the page lighter.
     mode : {"loop", "once", "reflect"}, default "loop"
         What the player does at the last frame (the reader can change it).
+    alt : str, optional
+        Text alternative of the animation, for a reader who cannot see it:
+        what it shows (the quantities, the motion, the finding), one or two
+        sentences. It becomes the ``alt`` of the player's image. The book
+        needs it (its browser test fails on an image without alt text); a
+        player made without it has an image without ``alt``.
+    frame_alt : sequence of str, or callable, optional
+        What each frame adds to ``alt`` (e.g. ``"t = 1.5 s."``): one string
+        per frame, in playing order, or a function of the frame position
+        ``0 .. n-1`` returning one. As the player moves, the image's ``alt``
+        is ``alt`` followed by the current frame's text.
+    name : str, optional
+        Accessible name of the player (a ``role="group"`` around image and
+        controls). Default: ``"Animation, <n> frames"``.
+    slider_label : str, default "Frame"
+        Label of the frame slider (``aria-label``); the slider also tells
+        its position as ``"<slider_label> k of n"`` (``aria-valuetext``).
 
     Returns
     -------
@@ -315,8 +371,10 @@ def to_html(
     TypeError
         ``anim`` is not a matplotlib Animation.
     AnimationError
-        (a ValueError) A bad ``max_frames``, ``fps``, ``max_mb``, ``dpi`` or
-        ``mode``; or ``anim`` has no frames to draw.
+        (a ValueError) A bad ``max_frames``, ``fps``, ``max_mb``, ``dpi``,
+        ``mode``, ``alt``, ``name`` or ``slider_label`` (not a non-blank
+        string), a ``frame_alt`` that does not give one string per frame; or
+        ``anim`` has no frames to draw.
     AnimationBudgetError
         (an AnimationError) More than ``max_frames`` frames, or embedded
         frames larger than ``max_mb``.
@@ -328,9 +386,11 @@ def to_html(
     >>> fig, ax = plt.subplots(figsize=(2, 2))
     >>> (dot,) = ax.plot([0.0], [0.0], "o")
     >>> anim = FuncAnimation(fig, lambda k: dot.set_data([k], [k]), frames=3)
-    >>> player = to_html(anim, fps=2, dpi=30)
+    >>> player = to_html(anim, fps=2, dpi=30, alt="A dot moves up the diagonal.")
     >>> player.data.count("data:image/png;base64,"), plt.fignum_exists(fig.number)
     (3, False)
+    >>> 'alt="A dot moves up the diagonal."' in player.data
+    True
     """
     if not isinstance(anim, _mpl_animation.Animation):
         raise TypeError(
@@ -350,16 +410,21 @@ def to_html(
         dots = _positive("dpi", dpi) if dpi is not None else fig.dpi
         if mode not in MODES:
             raise AnimationError(f"mode must be one of {MODES}; got {mode!r}")
+        alt = _text("alt", alt) if alt is not None else None
+        name = _text("name", name) if name is not None else None
+        slider_label = _text("slider_label", slider_label)
 
         # Count the frames without drawing them (bounded, so endless frames stop here).
         n = sum(1 for _ in itertools.islice(anim.new_saved_frame_seq(), max_frames + 1))
         if n > max_frames:
             raise AnimationBudgetError(
-                f"anim has more than max_frames = {max_frames} frames; pass fewer frames "
+                f"anim has more than max_frames = {max_frames} frames; pass fewer "
+                "frames "
                 "(e.g. frames=frames_for(t, n)) or raise max_frames"
             )
         if n == 0:
             raise AnimationError("anim has no frames to draw")
+        frame_texts = _frame_texts(frame_alt, n)
 
         # Speed: a frame costs one full draw of the figure (about 0.1 s). Lay the
         # figure out once and freeze that layout (animated artists do not move
@@ -396,12 +461,14 @@ def to_html(
         embedded = int(found.group(1)) if found else -1
         if dropped.hit:
             raise AnimationBudgetError(
-                f"the {n} frames exceed max_mb = {max_mb:g} MB once embedded (only {max(embedded, 0)} fit); "
+                f"the {n} frames exceed max_mb = {max_mb:g} MB once embedded "
+                f"(only {max(embedded, 0)} fit); "
                 "use fewer frames, a smaller figure or a lower dpi, or raise max_mb"
             )
         if embedded != n:
             raise AnimationError(
-                f"anim drew {embedded} frames but listed {n} when counted: its frames are a one-shot "
+                f"anim drew {embedded} frames but listed {n} when counted: its frames "
+                "are a one-shot "
                 "iterator; pass a sequence, an int or a generator function as frames"
             )
     finally:
@@ -409,6 +476,85 @@ def to_html(
 
     html = _CDN_LINK.sub("", html)
     html = _ICON.sub(lambda m: _GLYPHS.get(m.group(1), "\u2022"), html)
+    html = _with_words(
+        html, n, alt, frame_texts, name or f"Animation, {n} frames", slider_label
+    )
     from IPython.display import HTML
 
     return HTML(html)
+
+
+def _text(name: str, value: Any) -> str:
+    if not isinstance(value, str) or not value.strip():
+        raise AnimationError(f"{name} must be a non-blank string; got {value!r}")
+    return " ".join(value.split())
+
+
+def _frame_texts(frame_alt: Any, n: int) -> list[str] | None:
+    """One text per frame from ``frame_alt`` (a sequence or a function), or None."""
+    if frame_alt is None:
+        return None
+    if callable(frame_alt):
+        texts = [frame_alt(k) for k in range(n)]
+    elif isinstance(frame_alt, str) or not isinstance(frame_alt, Sequence):
+        raise AnimationError(
+            "frame_alt must be a sequence of strings (one per frame) or a function of "
+            f"the frame position; got {type(frame_alt).__name__}"
+        )
+    else:
+        texts = list(frame_alt)
+        if len(texts) != n:
+            raise AnimationError(
+                f"frame_alt must give one string per frame: {n} frames, "
+                f"got {len(texts)} strings"
+            )
+    return [_text(f"frame_alt[{k}]", t) for k, t in enumerate(texts)]
+
+
+def _with_words(
+    html: str,
+    n: int,
+    alt: str | None,
+    frame_texts: list[str] | None,
+    name: str,
+    slider_label: str,
+) -> str:
+    """The player ``html`` with its accessible names (see :func:`to_html`).
+
+    The player is named (a ``role="group"``), its image gets ``alt``, its
+    slider a label and a value text; a small script keeps the image's alt
+    and the slider's value text in step with the frame shown.
+    """
+    found = _PLAYER_ID.search(html)
+    if found is None or html.count('<div class="animation">') != 1:
+        raise AnimationError("matplotlib's player HTML has an unexpected layout")
+    uid = found.group(1)
+
+    def words(k: int) -> str:
+        return " ".join(filter(None, (alt, frame_texts[k] if frame_texts else None)))
+
+    def attr(text: str) -> str:
+        return _html.escape(text, quote=True)
+
+    html = html.replace(
+        '<div class="animation">',
+        f'<div class="animation" role="group" aria-label="{attr(name)}">',
+    )
+    if words(0):
+        html = html.replace(
+            f'<img id="_anim_img{uid}">',
+            f'<img id="_anim_img{uid}" alt="{attr(words(0))}">',
+        )
+    html = html.replace(
+        f'<input id="_anim_slider{uid}" ',
+        f'<input id="_anim_slider{uid}" aria-label="{attr(slider_label)}" '
+        f'aria-valuetext="{attr(f"{slider_label} 1 of {n}")}" ',
+    )
+
+    def js(value: Any) -> str:  # a JavaScript literal that cannot end the <script>
+        return json.dumps(value).replace("</", "<\\/")
+
+    texts = [words(k) for k in range(n)] if words(0) else None
+    return html + _WORDS_JS.format(
+        uid=js(uid), n=n, texts=js(texts), label=js(slider_label)
+    )

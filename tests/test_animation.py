@@ -7,9 +7,11 @@ from __future__ import annotations
 import base64
 import gc
 import io
+import json
 import logging
 import re
 from collections.abc import Callable, Iterator
+from html.parser import HTMLParser
 
 import matplotlib
 
@@ -46,13 +48,13 @@ FRAME = re.compile(r'frames\[(\d+)\] = "data:image/png;base64,(.*?)"', re.DOTALL
 def _close_figures() -> Iterator[None]:
     yield
     plt.close("all")
-    gc.collect()  # collect undrawn animations now, while the warning filter above applies
+    gc.collect()  # collect undrawn animations now, while the warning filter applies
 
 
 def moving_dot(
     n: int = 4, *, constrained: bool = False
 ) -> tuple[plt.Figure, FuncAnimation, Callable]:
-    """A dot that moves along the diagonal; frame k (= update(k)) draws it at x = y = k."""
+    """A dot moving along the diagonal; frame k (= update(k)) draws it at x = y = k."""
     fig, ax = plt.subplots(
         figsize=(1.5, 1.5), dpi=40, layout="constrained" if constrained else None
     )
@@ -288,7 +290,7 @@ def test_frames_for_bad_input(t, n, match):
         frames_for(t, n)
 
 
-# --- freeze_background ------------------------------------------------------------------
+# --- freeze_background ------------------------------------------------------------
 
 
 def _pixels(fig) -> np.ndarray:
@@ -319,7 +321,7 @@ def test_frozen_frames_equal_full_redraws_after_the_moving_artists_change():
     assert np.array_equal(_pixels(fig), full), (
         "the first frozen frame is not the full drawing"
     )
-    # a later frame: the moving artists change, the picture must be that of a fresh figure
+    # a later frame: the moving artists change, the picture is that of a fresh figure
     dot.set_data([0.8], [0.3])
     stamp.set_text("x = 0.80")
     fresh, fresh_dot, fresh_stamp = _scene(0.8)
@@ -351,3 +353,113 @@ def test_freeze_background_rejects_bad_input():
         freeze_background(fig, [dot, other_dot])
     plt.close(fig)
     plt.close(other)
+
+
+# ---------------------------------------------------------------- words for readers
+
+
+class _Tags(HTMLParser):
+    """The attributes of every start tag, by tag name."""
+
+    def __init__(self) -> None:
+        super().__init__(convert_charrefs=True)
+        self.tags: dict[str, list[dict[str, str]]] = {}
+
+    def handle_starttag(self, tag, attrs):
+        self.tags.setdefault(tag, []).append({k: v or "" for k, v in attrs})
+
+
+def _tags(html: str) -> dict[str, list[dict[str, str]]]:
+    parser = _Tags()
+    parser.feed(html)
+    parser.close()
+    return parser.tags
+
+
+def _words_script(html: str) -> str:
+    (script,) = [
+        s for s in re.findall(r"<script>(.*?)</script>", html, re.S) if "uid" in s
+    ]
+    return script
+
+
+def test_the_player_has_its_alt_text_a_name_and_a_labelled_slider():
+    _, anim, _ = moving_dot(3)
+    alt = 'A dot moves up the "diagonal" <fast> & stops.'
+    html = to_html(anim, fps=5, alt=alt, name="Moving dot player").data
+    tags = _tags(html)
+    (img,) = [i for i in tags["img"] if i.get("id", "").startswith("_anim_img")]
+    assert img["alt"] == alt  # escaped in the HTML, the same text once parsed
+    (group,) = [d for d in tags["div"] if d.get("class") == "animation"]
+    assert (group["role"], group["aria-label"]) == ("group", "Moving dot player")
+    (slider,) = [i for i in tags["input"] if i.get("type") == "range"]
+    assert slider["aria-label"] == "Frame"
+    assert slider["aria-valuetext"] == "Frame 1 of 3"
+    # every control of the player has a name: buttons their aria-label, radios a label
+    assert all(b.get("aria-label") for b in tags["button"])
+    radios = [i["id"] for i in tags["input"] if i.get("type") == "radio"]
+    assert sorted(radios) == sorted(lab["for"] for lab in tags["label"])
+    # the script that keeps alt in step knows the text of every frame
+    assert json.dumps([alt] * 3) in _words_script(html)
+
+
+def test_frame_alt_is_appended_to_alt_frame_by_frame():
+    _, anim, _ = moving_dot(3)
+    html = to_html(
+        anim,
+        fps=5,
+        alt="A dot moves.",
+        frame_alt=lambda k: f"Step {k}.",
+        slider_label="Time step",
+    ).data
+    (img,) = [i for i in _tags(html)["img"] if i.get("id", "").startswith("_anim_img")]
+    assert img["alt"] == "A dot moves. Step 0."
+    script = _words_script(html)
+    assert json.dumps([f"A dot moves. Step {k}." for k in range(3)]) in script
+    (slider,) = [i for i in _tags(html)["input"] if i.get("type") == "range"]
+    assert (slider["aria-label"], slider["aria-valuetext"]) == (
+        "Time step",
+        "Time step 1 of 3",
+    )
+    _, anim, _ = moving_dot(2)
+    html = to_html(anim, fps=5, alt="A dot moves.", frame_alt=["At 0.", "At 1."]).data
+    assert json.dumps(["A dot moves. At 0.", "A dot moves. At 1."]) in _words_script(
+        html
+    )
+
+
+def test_a_player_without_alt_has_no_alt_and_a_default_name():
+    _, anim, _ = moving_dot(2)
+    html = to_html(anim, fps=5).data
+    (img,) = [i for i in _tags(html)["img"] if i.get("id", "").startswith("_anim_img")]
+    assert "alt" not in img  # no made-up text: the book's browser test flags it
+    (group,) = [d for d in _tags(html)["div"] if d.get("class") == "animation"]
+    assert group["aria-label"] == "Animation, 2 frames"
+
+
+def test_a_frame_text_cannot_end_the_script():
+    _, anim, _ = moving_dot(2)
+    html = to_html(anim, fps=5, alt="Ends </script> here.").data
+    assert "</script> here" not in html
+    (img,) = [i for i in _tags(html)["img"] if i.get("id", "").startswith("_anim_img")]
+    assert img["alt"] == "Ends </script> here."
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"alt": "  "}, "alt must be a non-blank string"),
+        ({"alt": 3}, "alt must be a non-blank string"),
+        ({"name": ""}, "name must be a non-blank string"),
+        ({"slider_label": None}, "slider_label must be a non-blank string"),
+        ({"frame_alt": ["one."]}, "one string per frame: 3 frames, got 1"),
+        ({"frame_alt": "one."}, "frame_alt must be a sequence of strings"),
+        ({"frame_alt": [1, 2, 3]}, r"frame_alt\[0\] must be a non-blank string"),
+        ({"frame_alt": lambda k: None}, r"frame_alt\[0\] must be a non-blank string"),
+    ],
+)
+def test_bad_words_are_rejected_before_drawing(kwargs, match):
+    fig, anim, _ = moving_dot(3)
+    with pytest.raises(AnimationError, match=match):
+        to_html(anim, fps=5, **kwargs)
+    assert not plt.fignum_exists(fig.number)

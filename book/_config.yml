@@ -72,8 +72,11 @@ latex:
 sphinx:
   # book/_ext/html_fixes.py: no duplicated inline scripts (a Sphinx 7 bug that makes
   # the browser log errors) and the local MathJax on every page.
+  # book/_ext/figures.py: a cell with a figure caption (mystnb.figure) must show
+  # exactly one image or animation, with alt text that is a sentence.
   local_extensions:
     html_fixes: _ext
+    figures: _ext
   extra_extensions:
     # Copies MathJax 3.2.2 into _build/html/_static/mathjax (at build-finished)
     # and points mathjax_path at it, instead of the default CDN copy.

@@ -3,8 +3,19 @@
 Every notebook draws its figures inside ``with style():``.  The style gives
 opaque white figure, axes and saved-image backgrounds with black text, so
 the figures stay readable in a dark-mode notebook or book theme; a light
-grid; an 11 pt font; the colour-blind-safe Okabe-Ito colour cycle
-(:data:`OKABE_ITO`); constrained layout; and a 7 x 4 in figure at 100 dpi.
+grid; the colour-blind-safe Okabe-Ito colour cycle (:data:`OKABE_ITO`);
+constrained layout; and a figure :data:`FIGURE_WIDTH` = 6 in wide (600 px
+at 100 dpi) with 12 pt labels and 11 pt tick labels and legends.
+
+Sizes for a phone
+-----------------
+The book shows a figure at most as wide as its text column: about 720 px on
+a laptop, 358 px on a 390 px phone, where a figure 600 px wide is shrunk to
+0.6 of its size and an 11 pt tick label (15 px at 100 dpi) is still 9 px
+high: legible. A figure 10 in wide (1000 px) shrinks to 0.36 there and its
+labels to 5 px. So keep figures :data:`FIGURE_WIDTH` wide -- stack panels
+in rows (:func:`figsize` gives the height for ``nrows`` of them) rather
+than side by side -- and do not set font sizes below the style's.
 
 Figures keep their background colours and layout once created, so a figure
 made inside the block is still opaque when the notebook displays it after
@@ -23,7 +34,15 @@ from typing import Any, Final
 import matplotlib as mpl
 from matplotlib.rcsetup import cycler
 
-__all__ = ["BOOK_RC", "OKABE_ITO", "PlotStyleError", "style"]
+__all__ = [
+    "BOOK_RC",
+    "FIGURE_WIDTH",
+    "OKABE_ITO",
+    "ROW_HEIGHT",
+    "PlotStyleError",
+    "figsize",
+    "style",
+]
 
 
 class PlotStyleError(ValueError):
@@ -43,6 +62,13 @@ OKABE_ITO: Final[tuple[str, ...]] = (
     "#000000",  # black
     "#F0E442",  # yellow
 )
+
+#: Width of a figure in the book, inches (600 px at the style's 100 dpi): at
+#: this width the style's fonts stay legible on a phone (see the module notes).
+FIGURE_WIDTH: Final[float] = 6.0
+
+#: Height of one row of panels, inches (a 1.6 : 1 panel at FIGURE_WIDTH).
+ROW_HEIGHT: Final[float] = 3.75
 
 #: The rcParams :func:`style` applies (read-only).
 BOOK_RC: Final[MappingProxyType[str, Any]] = MappingProxyType(
@@ -67,15 +93,67 @@ BOOK_RC: Final[MappingProxyType[str, Any]] = MappingProxyType(
         "grid.linestyle": "-",
         "grid.linewidth": 0.6,
         "grid.alpha": 0.6,
-        "font.size": 11.0,
-        "lines.linewidth": 1.8,
+        # Text sizes (points; at 100 dpi a point is 1.39 px): legible on a phone
+        # for a figure FIGURE_WIDTH wide (see the module notes).
+        "font.size": 12.0,
+        "axes.titlesize": 12.0,
+        "axes.labelsize": 12.0,
+        "xtick.labelsize": 11.0,
+        "ytick.labelsize": 11.0,
+        "legend.fontsize": 11.0,
+        "legend.title_fontsize": 11.0,
+        "figure.titlesize": 13.0,
+        "lines.linewidth": 2.0,
+        "lines.markersize": 7.0,
         "axes.prop_cycle": cycler(color=list(OKABE_ITO)),
         # Size and layout.
-        "figure.figsize": (7.0, 4.0),
+        "figure.figsize": (FIGURE_WIDTH, ROW_HEIGHT),
         "figure.dpi": 100.0,
         "figure.constrained_layout.use": True,
     }
 )
+
+
+def figsize(nrows: int = 1, *, row_height: float = 2.75) -> tuple[float, float]:
+    """Figure size for ``nrows`` rows of panels, :data:`FIGURE_WIDTH` wide.
+
+    The first row is :data:`ROW_HEIGHT` high (its panel and the figure's
+    margins: title, x label); each further row adds ``row_height``.
+
+    Parameters
+    ----------
+    nrows : int, default 1
+        Rows of panels, >= 1 (e.g. the first argument of ``plt.subplots``).
+    row_height : float, default 2.75
+        Inches each row after the first adds, > 0.
+
+    Returns
+    -------
+    (width, height) : tuple of float
+        Inches, for ``figsize=`` of :func:`matplotlib.pyplot.subplots`.
+
+    Raises
+    ------
+    PlotStyleError
+        (a ValueError) ``nrows`` is not a positive integer, or ``row_height``
+        not a positive finite number.
+
+    Examples
+    --------
+    >>> figsize(3)
+    (6.0, 9.25)
+    """
+    if isinstance(nrows, bool) or not isinstance(nrows, int) or nrows < 1:
+        raise PlotStyleError(f"nrows must be a positive integer; got {nrows!r}")
+    if (
+        isinstance(row_height, bool)
+        or not isinstance(row_height, (int, float))
+        or not 0.0 < row_height < float("inf")
+    ):
+        raise PlotStyleError(
+            f"row_height must be a positive finite number; got {row_height!r}"
+        )
+    return (FIGURE_WIDTH, ROW_HEIGHT + (nrows - 1) * float(row_height))
 
 
 @contextlib.contextmanager
@@ -86,8 +164,8 @@ def style(**overrides: Any) -> Iterator[None]:
     parameters of :data:`BOOK_RC`; every rcParam but ``interactive`` is
     restored on exit, also when the block raises (``interactive`` keeps the
     value the block gave it, so that Jupyter's inline backend, which turns
-    it on at the first figure, goes on showing figures in later cells).  Create (and draw) figures inside the
-    block.
+    it on at the first figure, goes on showing figures in later cells).
+    Create (and draw) figures inside the block.
 
     Parameters
     ----------

@@ -17,7 +17,13 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from helpers.plotting import BOOK_RC, OKABE_ITO, PlotStyleError, style  # noqa: E402
+from helpers.plotting import (  # noqa: E402
+    BOOK_RC,
+    OKABE_ITO,
+    PlotStyleError,
+    figsize,
+    style,
+)
 
 WHITE = (1.0, 1.0, 1.0, 1.0)
 
@@ -114,7 +120,7 @@ def test_style_settings() -> None:
         assert rc["savefig.transparent"] is False
         assert rc["figure.constrained_layout.use"] is True
         assert rc["figure.dpi"] == 100.0
-        assert tuple(rc["figure.figsize"]) == (7.0, 4.0)
+        assert tuple(rc["figure.figsize"]) == (6.0, 3.75)
         assert rc["font.size"] >= 10.0
         assert rc["axes.prop_cycle"].by_key()["color"] == list(OKABE_ITO)
         fig = plt.figure()
@@ -206,3 +212,75 @@ def test_interactive_mode_switched_on_inside_the_block_survives_it():
         assert mpl.is_interactive()
     finally:
         mpl.interactive(was)
+
+
+# A 390 px phone shows the book's text column 358 px wide (16 px margins); a figure
+# is scaled down to that width. Text of a cap height below 6 px (about a 9 px font)
+# is not legible there.
+PHONE_COLUMN_PX = 358
+MIN_PHONE_CAP_PX = 6.0
+
+
+def _smallest_text_on_a_phone(fig) -> tuple[float, str]:
+    """Cap height, in phone pixels, of the smallest text of ``fig`` (drawn at its
+    dpi), measured on the rendered glyphs of each text ("E" of the same font)."""
+    fig.canvas.draw()
+    width_px = fig.get_figwidth() * fig.dpi
+    scale = min(1.0, PHONE_COLUMN_PX / width_px)
+    renderer = fig.canvas.get_renderer()
+    texts = [
+        t for t in fig.findobj(matplotlib.text.Text) if t.get_visible() and t.get_text()
+    ]
+    sizes = []
+    for t in texts:
+        probe = matplotlib.text.Text(0, 0, "E", fontproperties=t.get_fontproperties())
+        probe.set_figure(fig)
+        _, height, _ = renderer.get_text_width_height_descent(
+            "E", probe.get_fontproperties(), ismath=False
+        )
+        sizes.append((height * scale, t.get_text()))
+    return min(sizes)
+
+
+def test_default_figure_text_is_legible_on_a_phone() -> None:
+    """Every text of a figure in the default size (a title, axis labels, ticks, a
+    legend) keeps a cap height of >= 6 px when shown 358 px wide; at 10 in wide,
+    the width notebooks used before, the tick labels would not."""
+    with style():
+        fig, ax = plt.subplots()
+        ax.plot([0, 1, 2], [0, 1, 4], label="x squared")
+        ax.set(title="A title", xlabel="time t [s]", ylabel="x [m]")
+        ax.legend()
+        smallest, which = _smallest_text_on_a_phone(fig)
+        assert smallest >= MIN_PHONE_CAP_PX, (smallest, which)
+        fig.set_size_inches(10.0, 4.0)
+        too_small, _ = _smallest_text_on_a_phone(fig)
+        assert too_small < MIN_PHONE_CAP_PX  # the criterion can fail
+
+
+def test_figsize_for_rows_of_panels() -> None:
+    assert figsize() == (6.0, 3.75)
+    assert figsize(2) == (6.0, 6.5)
+    assert figsize(3, row_height=2.0) == (6.0, 7.75)
+    with style():
+        fig, axes = plt.subplots(3, 1, figsize=figsize(3), sharex=True)
+        for ax in axes:
+            ax.set_ylabel("y")
+        smallest, which = _smallest_text_on_a_phone(fig)
+        assert smallest >= MIN_PHONE_CAP_PX, (smallest, which)
+
+
+@pytest.mark.parametrize(
+    ("args", "kwargs", "match"),
+    [
+        ((0,), {}, "nrows must be a positive integer"),
+        ((1.5,), {}, "nrows must be a positive integer"),
+        ((True,), {}, "nrows must be a positive integer"),
+        ((2,), {"row_height": 0}, "row_height must be a positive finite number"),
+        ((2,), {"row_height": float("inf")}, "row_height must be a positive finite"),
+        ((2,), {"row_height": "2"}, "row_height must be a positive finite number"),
+    ],
+)
+def test_figsize_rejects_bad_arguments(args, kwargs, match) -> None:
+    with pytest.raises(PlotStyleError, match=match):
+        figsize(*args, **kwargs)

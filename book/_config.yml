@@ -74,9 +74,13 @@ sphinx:
   # the browser log errors) and the local MathJax on every page.
   # book/_ext/figures.py: a cell with a figure caption (mystnb.figure) must show
   # exactly one image or animation, with alt text that is a sentence.
+  # book/_ext/screen.py: accessibility fixes to the theme's HTML (axe-core); with
+  # book/_static/cn-screen.{css,js}: phone navigation, code that fits, wide
+  # equations, search excerpts (see those files).
   local_extensions:
     html_fixes: _ext
     figures: _ext
+    screen: _ext
   extra_extensions:
     # Copies MathJax 3.2.2 into _build/html/_static/mathjax (at build-finished)
     # and points mathjax_path at it, instead of the default CDN copy.

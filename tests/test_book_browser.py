@@ -79,7 +79,8 @@ CONCURRENCY = int(os.environ.get("CN_BROWSER_JOBS", "4"))
 PAGE_TIMEOUT = (
     180.0  # seconds for one page, all checks included (generous: a loaded machine)
 )
-VIEWPORT = {"width": 1200, "height": 1000}
+VIEWPORT = {"width": 1280, "height": 1000}  # a laptop: code must fit at this width
+PHONE = {"width": 390, "height": 844}  # a phone (CSS pixels)
 
 # Text inside these is not what a reader sees as prose: scripts and styles, MathJax's
 # output (its hidden MathML copy included) and code, which may legitimately contain
@@ -325,6 +326,180 @@ async ({notProse, frameWait}) => {
 """
 
 
+# Run after _REPORT_JS, at the 1280 px window: what the reader sees of code and figures.
+_LAYOUT_JS = r"""
+() => {
+  const out = {code: [], images: [], codeBlocks: 0};
+  // code: cell inputs and code blocks of the text (not the outputs a cell printed)
+  for (const pre of document.querySelectorAll(".bd-article pre")) {
+    if (pre.closest(".cell_output, .output")) continue;
+    out.codeBlocks += 1;
+    if (pre.scrollWidth > pre.clientWidth + 1) {
+      const lines = pre.textContent.split("\n");
+      out.code.push({first: lines[0].slice(0, 70), longest: Math.max(...lines.map(l => l.length)),
+                     scrollWidth: pre.scrollWidth, clientWidth: pre.clientWidth});
+    }
+  }
+  const pre = document.querySelector(".bd-article .cell_input pre, .bd-article div.highlight pre");
+  if (pre) {  // the width of 88 characters of code, against the width the block offers
+    const probe = document.createElement("span");
+    probe.textContent = "x".repeat(88);
+    pre.appendChild(probe);
+    const style = getComputedStyle(pre);
+    out.columns88 = probe.getBoundingClientRect().width;
+    out.codeWidth = pre.clientWidth - parseFloat(style.paddingLeft) - parseFloat(style.paddingRight);
+    out.codeFont = style.fontSize;
+    probe.remove();
+  }
+  // every image of the article: its alt text and the caption of its figure
+  for (const img of document.querySelectorAll(".bd-article img")) {
+    const figure = img.closest("figure");
+    const caption = figure && figure.querySelector("figcaption");
+    out.images.push({src: (img.getAttribute("src") || "").slice(0, 80), alt: img.getAttribute("alt"),
+                     animation: !!img.closest("div.animation"),
+                     caption: caption ? caption.textContent.replace(/\s+/g, " ").trim() : null});
+  }
+  return out;
+}
+"""
+
+# axe-core, run in the page (its script is injected first). Every rule that axe runs by
+# default, plus label-content-name-mismatch (tagged experimental in axe 4.12, so off by
+# default; the issue found it on the theme's search buttons). Colour contrast is
+# checked by _CONTRAST_JS instead, in both colour modes.
+_AXE_JS = r"""
+async () => {
+  const r = await axe.run(document, {
+    resultTypes: ["violations"],
+    rules: {"color-contrast": {enabled: false}, "link-in-text-block": {enabled: false},
+            "label-content-name-mismatch": {enabled: true}},
+  });
+  return {version: axe.version, violations: r.violations.map(v => ({
+    id: v.id, impact: v.impact, help: v.help,
+    nodes: v.nodes.map(n => n.target.join(" ") + " :: " + n.html.slice(0, 120))}))};
+}
+"""
+
+# axe's colour rules in one colour mode ("light" or "dark", as the theme's switch sets
+# it). Checking every text node of a long notebook page takes axe about 20 s, so the
+# rules run on one element per distinct combination of what decides the contrast:
+# text colour, font size and weight, opacity, text shadow, whether it is a link, and
+# the background (colour and image) of the nearest ancestor that paints one. Elements
+# that share all of these have the same contrast.
+_CONTRAST_JS = r"""
+async (mode) => {
+  const root = document.documentElement;
+  root.dataset.theme = mode;
+  root.dataset.mode = mode;
+  await new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)));
+  const seen = new Map();
+  const background = (el) => {
+    const chain = [];
+    let key = "none";
+    for (let e = el; e && e.nodeType === 1; e = e.parentElement) {
+      if (seen.has(e)) { key = seen.get(e); break; }
+      const s = getComputedStyle(e);
+      const c = s.backgroundColor;
+      if (s.backgroundImage !== "none" || !(c === "transparent" || /,\s*0\)$/.test(c))) {
+        key = c + " " + s.backgroundImage.slice(0, 80);
+        seen.set(e, key);
+        break;
+      }
+      chain.push(e);
+    }
+    chain.forEach(e => seen.set(e, key));
+    return key;
+  };
+  const reps = new Map();
+  const walker = document.createTreeWalker(document.body, NodeFilter.SHOW_TEXT);
+  let texts = 0;
+  for (let n = walker.nextNode(); n; n = walker.nextNode()) {
+    const el = n.parentElement;
+    if (!n.nodeValue.trim() || !el || el.closest("script, style, noscript, template")) continue;
+    texts += 1;
+    const s = getComputedStyle(el);
+    const key = [s.color, s.fontSize, s.fontWeight, s.opacity, s.textShadow,
+                 el.closest("a") ? "link" : "", background(el)].join("|");
+    if (!reps.has(key)) reps.set(key, el);
+  }
+  const r = await axe.run({include: [...reps.values()]}, {
+    runOnly: {type: "rule", values: ["color-contrast", "link-in-text-block"]},
+    resultTypes: ["violations"],
+  });
+  return {mode, texts, checked: reps.size, violations: r.violations.map(v => ({
+    id: v.id, impact: v.impact, help: v.help,
+    nodes: v.nodes.map(n => n.target.join(" ") + " :: " + ((n.any[0] || {}).message || ""))}))};
+}
+"""
+
+# The desktop toggle of the navigation: it collapses the sidebar and brings it back.
+_DESKTOP_TOGGLE_JS = r"""
+async () => {
+  const sleep = ms => new Promise(r => setTimeout(r, ms));
+  const sidebar = document.getElementById("pst-primary-sidebar");
+  const article = document.querySelector(".bd-article-container");
+  const shown = () => getComputedStyle(sidebar).visibility !== "hidden"
+    && sidebar.getBoundingClientRect().right > 1;
+  const button = [...document.querySelectorAll(".primary-toggle")]
+    .find(b => b.getBoundingClientRect().width > 0 && getComputedStyle(b).visibility !== "hidden");
+  const out = {button: !!button, before: shown(), width: article.getBoundingClientRect().width};
+  if (!button || !out.before) return out;
+  button.click();
+  await sleep(600);  // the theme animates the sidebar out (0.3 s)
+  out.collapsed = !shown();
+  out.wider = article.getBoundingClientRect().width > out.width + 50;
+  out.expandedAfterCollapse = button.getAttribute("aria-expanded");
+  button.click();
+  await sleep(600);
+  out.restored = shown();
+  out.expandedAfterRestore = button.getAttribute("aria-expanded");
+  return out;
+}
+"""
+
+# At a phone's width: the page does not scroll sideways, and a display equation that is
+# wider than the column scrolls in its own box, marked for the hint and focusable.
+_PHONE_LAYOUT_JS = r"""
+async () => {
+  if (window.MathJax && MathJax.startup && MathJax.startup.promise) {
+    await Promise.race([MathJax.startup.promise, new Promise(r => setTimeout(r, 30000))]);
+  }
+  await new Promise(r => setTimeout(r, 100));
+  const doc = document.documentElement;
+  const out = {pageWidth: doc.scrollWidth, viewport: doc.clientWidth, wide: [], unmarked: []};
+  for (const box of document.querySelectorAll(".bd-article div.math")) {
+    if (box.scrollWidth <= box.clientWidth + 1) continue;
+    const tex = (box.querySelector("mjx-container") || box).getAttribute("aria-label")
+      || box.textContent.slice(0, 60);
+    out.wide.push(tex);
+    if (!box.classList.contains("cn-scrolls") || box.tabIndex !== 0) out.unmarked.push(tex);
+  }
+  // what sticks out of the page to the right (for the message)
+  out.overflowing = doc.scrollWidth > doc.clientWidth + 1 ? [...document.querySelectorAll(".bd-article *")]
+    .filter(e => e.getBoundingClientRect().right > doc.clientWidth + 1)
+    .filter(e => !e.parentElement || e.parentElement.getBoundingClientRect().right <= doc.clientWidth + 1)
+    .slice(0, 5).map(e => e.tagName.toLowerCase() + "." + [...e.classList].join(".")) : [];
+  return out;
+}
+"""
+
+# Open a sidebar's dialog with its (visible) toggle button, at the current width.
+_OPEN_DIALOG_JS = r"""
+async (which) => {
+  const sleep = ms => new Promise(r => setTimeout(r, ms));
+  const visible = b => b.getBoundingClientRect().width > 0 && getComputedStyle(b).visibility !== "hidden";
+  const button = [...document.querySelectorAll("." + which + "-toggle")].find(visible);
+  const dialog = document.getElementById("pst-" + which + "-sidebar-modal");
+  if (!button) return {button: false};
+  button.click();
+  await sleep(200);
+  const links = dialog ? [...dialog.querySelectorAll("a[href]")].filter(a => a.getBoundingClientRect().height > 0) : [];
+  return {button: true, open: !!(dialog && dialog.open), expanded: button.getAttribute("aria-expanded"),
+          links: links.map(a => ({href: a.getAttribute("href"), url: a.href, text: a.textContent.trim()}))};
+}
+"""
+
+
 @dataclass
 class Visit:
     """What one page did in the browser."""
@@ -342,6 +517,11 @@ class Visit:
         default_factory=list
     )  # console errors and uncaught exceptions
     screenshot: Path | None = None
+    layout: dict = field(default_factory=dict)  # code blocks and images (_LAYOUT_JS)
+    axe: dict = field(default_factory=dict)  # axe-core's violations (_AXE_JS)
+    contrast: list = field(default_factory=list)  # colour rules, light and dark
+    toggle: dict = field(default_factory=dict)  # the desktop sidebar toggle
+    phone: dict = field(default_factory=dict)  # the page at 390 px and 800 px
     seconds: float = 0.0
     phases: dict = field(
         default_factory=dict
@@ -387,7 +567,9 @@ async def _screenshot(context, page, path: Path, height: int) -> None:
         await page.screenshot(path=str(path), full_page=True)
 
 
-async def _visit(browser, base: str, port: int, page_name: str, semaphore) -> Visit:
+async def _visit(
+    browser, base: str, port: int, page_name: str, target: str | None, semaphore
+) -> Visit:
     visit = Visit(page_name, f"{base}/{page_name}.html")
     async with semaphore:
         t0 = time.perf_counter()
@@ -442,14 +624,120 @@ async def _visit(browser, base: str, port: int, page_name: str, semaphore) -> Vi
                 await _screenshot(context, page, shot, visit.report["height"])
                 visit.screenshot = shot
                 visit.phases["screenshot"] = time.perf_counter() - t
+                t = time.perf_counter()
+                visit.layout = await page.evaluate(_LAYOUT_JS)
+                await page.evaluate(_axe_source())
+                visit.axe = await page.evaluate(_AXE_JS)
+                visit.contrast = [
+                    await page.evaluate(_CONTRAST_JS, mode)
+                    for mode in ("light", "dark")
+                ]
+                visit.phases["axe"] = time.perf_counter() - t
+                t = time.perf_counter()
+                visit.toggle = await page.evaluate(_DESKTOP_TOGGLE_JS)
+                visit.phases["toggle"] = time.perf_counter() - t
 
             await asyncio.wait_for(run(), PAGE_TIMEOUT)
         except Exception as exc:  # noqa: BLE001 - reported by every test of this page
             visit.error = f"{type(exc).__name__}: {exc}"
         finally:
             await context.close()
-            visit.seconds = time.perf_counter() - t0
+        if visit.error is None:
+            t = time.perf_counter()
+            try:
+                await asyncio.wait_for(_phone(browser, visit, target), PAGE_TIMEOUT)
+            except Exception as exc:  # noqa: BLE001 - reported by the phone tests
+                visit.phone["error"] = f"{type(exc).__name__}: {exc}"
+            visit.phases["phone"] = time.perf_counter() - t
+        visit.seconds = time.perf_counter() - t0
     return visit
+
+
+def _css_string(text: str) -> str:
+    return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+
+async def _phone(browser, visit: Visit, target: str | None) -> None:
+    """The page in a phone-sized window (PHONE), then at 800 px: the layout, the
+    page-contents and navigation dialogs, and a chapter chosen in the navigation."""
+    phone = visit.phone
+    phone["errors"] = []
+    context = await browser.new_context(viewport=PHONE, service_workers="block")
+    context.set_default_timeout(PAGE_TIMEOUT * 1000)
+    try:
+        page = await context.new_page()
+        page.on(
+            "pageerror", lambda e: phone["errors"].append(f"uncaught exception: {e}")
+        )
+        await page.goto(visit.url, wait_until="load")
+        phone["layout"] = await page.evaluate(_PHONE_LAYOUT_JS)
+        shot = SHOTS / "phone" / f"{visit.page}.png"
+        shot.parent.mkdir(parents=True, exist_ok=True)
+        await page.screenshot(path=str(shot))
+        phone["screenshot"] = shot
+        # the page's contents at 390 px: open, choose a section, land there
+        phone["contents"] = contents = await page.evaluate(_OPEN_DIALOG_JS, "secondary")
+        sections = [a for a in contents.get("links", []) if a["href"].startswith("#")]
+        if contents.get("open") and sections:
+            choice = sections[len(sections) // 2]
+            dialog = "#pst-secondary-sidebar-modal"
+            await page.locator(
+                f"{dialog} a[href={_css_string(choice['href'])}]"
+            ).first.click()
+            await page.wait_for_timeout(300)
+            contents["chosen"] = choice["href"]
+            contents["hash"] = await page.evaluate("location.hash")
+            contents["closed"] = not await page.evaluate(
+                f"document.querySelector('{dialog}').open"
+            )
+        # at 800 px: both buttons open their dialog, Escape closes it
+        await page.set_viewport_size({"width": 800, "height": PHONE["height"]})
+        phone["800"] = {}
+        for which in ("primary", "secondary"):
+            opened = await page.evaluate(_OPEN_DIALOG_JS, which)
+            if opened.get("open"):
+                await page.keyboard.press("Escape")
+                await page.wait_for_timeout(200)
+                opened["closed"] = not await page.evaluate(
+                    f"document.getElementById('pst-{which}-sidebar-modal').open"
+                )
+            phone["800"][which] = opened
+        # back at 390 px: open the navigation, choose the next chapter, land there
+        await page.set_viewport_size(PHONE)
+        phone["nav"] = nav = await page.evaluate(_OPEN_DIALOG_JS, "primary")
+        wanted = f"/{target}.html" if target else None
+        choice = next(
+            (a for a in nav.get("links", []) if urlsplit(a["url"]).path == wanted), None
+        )
+        nav["target"] = target
+        if nav.get("open") and choice is not None:
+            dialog = "#pst-primary-sidebar-modal"
+            link = page.locator(f"{dialog} a[href={_css_string(choice['href'])}]").first
+            async with page.expect_navigation(wait_until="domcontentloaded"):
+                await link.click()
+            nav["landed"] = urlsplit(page.url).path
+            nav["title"] = await page.evaluate(
+                "(document.querySelector('.bd-article h1') || {}).textContent || ''"
+            )
+    finally:
+        await context.close()
+
+
+def _next_page(pages: list[str], page: str) -> str | None:
+    """The page the phone test navigates to from ``page``: the next one (cyclic)."""
+    others = [p for p in pages if p != page]
+    if not others:
+        return None
+    later = pages[pages.index(page) + 1 :] if page in pages else []
+    return (later or others)[0]
+
+
+@functools.cache
+def _axe_source() -> str:
+    """axe-core's script, as the pinned axe-playwright-python package ships it."""
+    from importlib.resources import files
+
+    return (files("axe_playwright_python") / "axe.min.js").read_text(encoding="utf-8")
 
 
 async def _visit_all(
@@ -480,7 +768,10 @@ async def _visit_all(
         try:
             semaphore = asyncio.Semaphore(CONCURRENCY)
             visits = await asyncio.gather(
-                *(_visit(browser, base, port, p, semaphore) for p in pages)
+                *(
+                    _visit(browser, base, port, p, _next_page(pages, p), semaphore)
+                    for p in pages
+                )
             )
         finally:
             await browser.close()
@@ -801,3 +1092,184 @@ def test_screenshot_saved(built, visits, page):
     ), (
         f"{shot} is {width}x{height}, the page {VIEWPORT['width']}x{visit.report['height']}"
     )
+
+
+# ------------------------------------------------- screens and readers (issue 17)
+
+_WORD = re.compile(r"[^\W\d_]{2,}")
+_IMAGE_FILE = re.compile(r"[\w.-]+\.(png|jpe?g|svg|gif|webp)\b", re.IGNORECASE)
+
+
+def _is_sentence(text: str | None) -> bool:
+    """Alt text that says something: four or more words, a full stop (or ! ?) at
+    the end, and no image file name (a path is what myst-nb writes by default)."""
+    return (
+        isinstance(text, str)
+        and len(_WORD.findall(text)) >= 4
+        and text.rstrip().endswith((".", "!", "?"))
+        and not _IMAGE_FILE.search(text)
+    )
+
+
+@pytest.mark.parametrize("page", PAGES)
+def test_code_fits_at_1280_px(built, visits, page):
+    """No code block needs sideways scrolling in a 1280 px window (88 columns fit)."""
+    layout = _visit_of(visits, page).layout
+    if layout.get("columns88") is not None:
+        assert layout["columns88"] <= layout["codeWidth"], (
+            f"{page}: 88 columns of code take {layout['columns88']:.0f} px, the code "
+            f"blocks offer {layout['codeWidth']:.0f} px (font {layout['codeFont']})"
+        )
+    wide = layout["code"]
+    assert not wide, (
+        f"{page}: {len(wide)} of {layout['codeBlocks']} code blocks scroll sideways at "
+        f"{VIEWPORT['width']} px (longest line, first line):\n"
+        + "\n".join(f"  {w['longest']} columns: {w['first']!r}" for w in wide[:10])
+    )
+
+
+@pytest.mark.parametrize("page", PAGES)
+def test_every_image_has_alt_text_and_a_caption(built, visits, page):
+    """Every image of the article (figures and animation players) has alt text that
+    is a sentence, not a file path, and sits in a figure with a caption."""
+    images = _visit_of(visits, page).layout["images"]
+    no_alt = [i for i in images if not _is_sentence(i["alt"])]
+    assert not no_alt, (
+        f"{page}: {len(no_alt)} of {len(images)} images without alt text that is a "
+        "sentence (set mystnb.image.alt on the figure cell; to_html(alt=...) for "
+        "an animation):\n"
+        + "\n".join(f"  {i['src']!r}: alt {i['alt']!r}" for i in no_alt[:10])
+    )
+    uncaptioned = [i for i in images if not i["caption"]]
+    assert not uncaptioned, (
+        f"{page}: {len(uncaptioned)} of {len(images)} images not in a captioned "
+        "figure (set mystnb.figure.caption on the figure cell):\n"
+        + "\n".join(f"  {i['src']!r}" for i in uncaptioned[:10])
+    )
+
+
+SERIOUS = ("critical", "serious")
+
+
+@pytest.mark.parametrize("page", PAGES)
+def test_axe_finds_no_serious_violation(built, visits, page):
+    """axe-core (the version axe-playwright-python bundles): no critical or serious
+    violation, with every rule axe runs by default, and its colour rules in the
+    light and the dark colour mode."""
+    visit = _visit_of(visits, page)
+    assert visit.axe.get("version"), f"{page}: axe-core did not run"
+    assert [c["mode"] for c in visit.contrast] == ["light", "dark"]
+    assert all(c["checked"] > 0 for c in visit.contrast), visit.contrast
+    found = [(None, v) for v in visit.axe["violations"]] + [
+        (c["mode"], v) for c in visit.contrast for v in c["violations"]
+    ]
+    serious = [(mode, v) for mode, v in found if v["impact"] in SERIOUS]
+    assert not serious, f"{page}: axe-core {visit.axe['version']} finds:\n" + "\n".join(
+        f"  {v['impact']} {v['id']}{f' ({mode} mode)' if mode else ''}: {v['help']}; "
+        f"{len(v['nodes'])} element(s), e.g. {v['nodes'][0][:200]}"
+        for mode, v in serious
+    )
+
+
+@pytest.mark.parametrize("page", PAGES)
+def test_desktop_toggle_collapses_the_navigation(built, visits, page):
+    t = _visit_of(visits, page).toggle
+    assert t.get("button") and t.get("before"), (
+        f"{page}: no visible navigation toggle, or no navigation shown at "
+        f"{VIEWPORT['width']} px: {t}"
+    )
+    assert t["collapsed"] and t["wider"], f"{page}: the toggle did not collapse it: {t}"
+    assert t["expandedAfterCollapse"] == "false", t
+    assert t["restored"] and t["expandedAfterRestore"] == "true", (
+        f"{page}: a second click did not bring the navigation back: {t}"
+    )
+
+
+def _phone_of(visits, page) -> dict:
+    phone = _visit_of(visits, page).phone
+    assert not phone.get("error"), (
+        f"{page}: the phone-width visit failed: {phone['error']}"
+    )
+    assert not phone["errors"], f"{page}: errors at phone width: {phone['errors']}"
+    return phone
+
+
+@pytest.mark.parametrize("page", PAGES)
+def test_phone_navigation_opens_and_navigates(built, visits, page):
+    """At 390 px the navigation button opens the book's contents; choosing the next
+    chapter there opens it. The page-contents button opens the page's sections, and
+    choosing one scrolls there and closes the list. At 800 px both buttons open
+    their list, and Escape closes it."""
+    phone = _phone_of(visits, page)
+    nav = phone["nav"]
+    assert nav.get("button"), f"{page}: no visible navigation button at 390 px"
+    assert nav["open"] and nav["expanded"] == "true", f"{page}: ☰ did not open: {nav}"
+    assert len(nav["links"]) >= 10, f"{page}: the navigation lists {len(nav['links'])}"
+    if nav["target"] is not None:
+        assert nav.get("landed") == f"/{nav['target']}.html", (
+            f"{page}: choosing {nav['target']} in the navigation did not open it: {nav}"
+        )
+        assert nav["title"].strip(), f"{page}: the chapter opened without a title"
+    contents = phone["contents"]
+    if contents.get("button"):
+        assert contents["open"] and contents["links"], f"{page}: contents: {contents}"
+        assert contents["hash"] == contents["chosen"] and contents["closed"], (
+            f"{page}: choosing a section did not go there and close the list: {contents}"
+        )
+    for which, opened in phone["800"].items():
+        if which == "secondary" and not opened.get("button"):
+            continue  # a page without sections has no page-contents button
+        assert opened.get("button") and opened["open"] and opened["links"], (
+            f"{page}: at 800 px the {which} button did not open its list: {opened}"
+        )
+        assert opened["closed"], f"{page}: at 800 px Escape did not close it"
+
+
+@pytest.mark.parametrize("page", PAGES)
+def test_phone_page_does_not_scroll_sideways(built, visits, page):
+    """At 390 px nothing makes the page wider than the window; an equation wider
+    than the column scrolls in its own box, which shows the hint and takes focus."""
+    layout = _phone_of(visits, page)["layout"]
+    assert layout["pageWidth"] <= layout["viewport"] + 1, (
+        f"{page}: at 390 px the page is {layout['pageWidth']} px wide; sticking out: "
+        f"{layout['overflowing']}"
+    )
+    assert not layout["unmarked"], (
+        f"{page}: wide equations without the scroll hint: {layout['unmarked'][:5]}"
+    )
+
+
+def test_search_excerpts_show_no_tex(built, chromium, playwright_available, server):
+    """The search page's excerpts are cut from the pages' HTML, where formulas are
+    TeX; the book's script turns them into text."""
+    base, _ = server
+
+    async def search() -> list[str]:
+        from playwright.async_api import async_playwright
+
+        async with async_playwright() as pw:
+            browser = await pw.chromium.launch(
+                executable_path=chromium,
+                headless=True,
+                args=["--proxy-server=http://127.0.0.1:9"],
+            )
+            try:
+                page = await browser.new_page()
+                await page.goto(f"{base}/search.html?q=Lyapunov", wait_until="load")
+                await page.wait_for_function(
+                    "document.querySelectorAll('#search-results li p.context').length"
+                    " >= 3 && document.querySelector('#search-results').textContent"
+                    ".includes('Search finished')",
+                    timeout=60000,
+                )
+                await page.wait_for_timeout(500)  # the last excerpts
+                return await page.eval_on_selector_all(
+                    "#search-results li p.context", "ps => ps.map(p => p.textContent)"
+                )
+            finally:
+                await browser.close()
+
+    excerpts = asyncio.run(search())
+    assert excerpts
+    tex = [e for e in excerpts if re.search(r"\\[()\[\]]|\\[A-Za-z]{2,}|\$", e)]
+    assert not tex, f"{len(tex)} of {len(excerpts)} excerpts show TeX: {tex[:3]}"

@@ -34,11 +34,7 @@ import re
 from pathlib import Path
 from typing import Any
 
-from sphinx.util import logging
-
 __all__ = ["figure_problems", "is_sentence", "setup"]
-
-logger = logging.getLogger(__name__)
 
 _PLAYER_IMG = re.compile(r"<img id=\"_anim_img[0-9a-f]+\"(?P<attrs>[^>]*)>")
 _ALT = re.compile(r"\balt=\"(?P<alt>[^\"]*)\"")
@@ -132,6 +128,9 @@ def figure_problems(nb: dict) -> list[str]:
 
 
 def _check(app: Any, env: Any, docnames: list[str]) -> None:
+    from sphinx.util import logging  # imported here: the tests import this module
+
+    logger = logging.getLogger(__name__)
     for docname in docnames:
         path = Path(env.doc2path(docname))
         if path.suffix != ".ipynb" or not path.is_file():

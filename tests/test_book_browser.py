@@ -39,7 +39,8 @@ The test is skipped when Chromium, Playwright or the built book is missing, unle
 CN_REQUIRE_BROWSER=1 is set (as .ci/run does): then it fails instead. Environment:
 CN_BOOK=<dir> checks the book source directory <dir> (and its <dir>/_build/html)
 instead of book/; CN_CHROMIUM=<path> another Chromium binary; CN_BROWSER_JOBS=<n>
-the number of pages open at once (default 4).
+the number of pages open at once (default 4); CN_BROWSER_PAGES=<a,b,...> checks only
+those pages (document names), while working on the test.
 """
 
 from __future__ import annotations
@@ -152,6 +153,8 @@ def _pages() -> list[str]:
 
 
 PAGES = _pages()
+if os.environ.get("CN_BROWSER_PAGES"):  # a few pages only, while working on the test
+    PAGES = [p for p in os.environ["CN_BROWSER_PAGES"].split(",") if p]
 
 
 # ----------------------------------------------------------- static HTML facts
@@ -371,6 +374,10 @@ _AXE_JS = r"""
 async () => {
   const r = await axe.run(document, {
     resultTypes: ["violations"],
+    // no CSSOM preload: axe would fetch the style sheets again itself, and it
+    // resolves their @import URLs against the page (a 404 for /basic.css); the one
+    // rule that needs it (css-orientation-lock) has nothing to find in the book
+    preload: false,
     rules: {"color-contrast": {enabled: false}, "link-in-text-block": {enabled: false},
             "label-content-name-mismatch": {enabled: true}},
   });
@@ -425,6 +432,7 @@ async (mode) => {
   const r = await axe.run({include: [...reps.values()]}, {
     runOnly: {type: "rule", values: ["color-contrast", "link-in-text-block"]},
     resultTypes: ["violations"],
+    preload: false,
   });
   return {mode, texts, checked: reps.size, violations: r.violations.map(v => ({
     id: v.id, impact: v.impact, help: v.help,
@@ -636,19 +644,18 @@ async def _visit(
                 t = time.perf_counter()
                 visit.toggle = await page.evaluate(_DESKTOP_TOGGLE_JS)
                 visit.phases["toggle"] = time.perf_counter() - t
+                t = time.perf_counter()
+                try:
+                    await _phone(page, visit, target)
+                except Exception as exc:  # noqa: BLE001 - reported by the phone tests
+                    visit.phone["error"] = f"{type(exc).__name__}: {exc}"
+                visit.phases["phone"] = time.perf_counter() - t
 
             await asyncio.wait_for(run(), PAGE_TIMEOUT)
         except Exception as exc:  # noqa: BLE001 - reported by every test of this page
             visit.error = f"{type(exc).__name__}: {exc}"
         finally:
             await context.close()
-        if visit.error is None:
-            t = time.perf_counter()
-            try:
-                await asyncio.wait_for(_phone(browser, visit, target), PAGE_TIMEOUT)
-            except Exception as exc:  # noqa: BLE001 - reported by the phone tests
-                visit.phone["error"] = f"{type(exc).__name__}: {exc}"
-            visit.phases["phone"] = time.perf_counter() - t
         visit.seconds = time.perf_counter() - t0
     return visit
 
@@ -657,70 +664,63 @@ def _css_string(text: str) -> str:
     return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
 
 
-async def _phone(browser, visit: Visit, target: str | None) -> None:
-    """The page in a phone-sized window (PHONE), then at 800 px: the layout, the
-    page-contents and navigation dialogs, and a chapter chosen in the navigation."""
+async def _phone(page, visit: Visit, target: str | None) -> None:
+    """The same page in a phone-sized window (PHONE; the window is resized, the page
+    not reloaded), then at 800 px: the layout, the page-contents and navigation
+    dialogs, and last a chapter chosen in the navigation (which leaves the page)."""
     phone = visit.phone
-    phone["errors"] = []
-    context = await browser.new_context(viewport=PHONE, service_workers="block")
-    context.set_default_timeout(PAGE_TIMEOUT * 1000)
-    try:
-        page = await context.new_page()
-        page.on(
-            "pageerror", lambda e: phone["errors"].append(f"uncaught exception: {e}")
+    await page.set_viewport_size(PHONE)
+    await page.evaluate("window.scrollTo(0, 0)")
+    await page.wait_for_timeout(300)  # the resize handlers (wide equations)
+    phone["layout"] = await page.evaluate(_PHONE_LAYOUT_JS)
+    shot = SHOTS / "phone" / f"{visit.page}.png"
+    shot.parent.mkdir(parents=True, exist_ok=True)
+    await page.screenshot(path=str(shot))
+    phone["screenshot"] = shot
+    # the page's contents at 390 px: open, choose a section, land there
+    phone["contents"] = contents = await page.evaluate(_OPEN_DIALOG_JS, "secondary")
+    sections = [a for a in contents.get("links", []) if a["href"].startswith("#")]
+    if contents.get("open") and sections:
+        choice = sections[len(sections) // 2]
+        dialog = "#pst-secondary-sidebar-modal"
+        await page.locator(
+            f"{dialog} a[href={_css_string(choice['href'])}]"
+        ).first.click()
+        await page.wait_for_timeout(300)
+        contents["chosen"] = choice["href"]
+        contents["hash"] = await page.evaluate("location.hash")
+        contents["closed"] = not await page.evaluate(
+            f"document.querySelector('{dialog}').open"
         )
-        await page.goto(visit.url, wait_until="load")
-        phone["layout"] = await page.evaluate(_PHONE_LAYOUT_JS)
-        shot = SHOTS / "phone" / f"{visit.page}.png"
-        shot.parent.mkdir(parents=True, exist_ok=True)
-        await page.screenshot(path=str(shot))
-        phone["screenshot"] = shot
-        # the page's contents at 390 px: open, choose a section, land there
-        phone["contents"] = contents = await page.evaluate(_OPEN_DIALOG_JS, "secondary")
-        sections = [a for a in contents.get("links", []) if a["href"].startswith("#")]
-        if contents.get("open") and sections:
-            choice = sections[len(sections) // 2]
-            dialog = "#pst-secondary-sidebar-modal"
-            await page.locator(
-                f"{dialog} a[href={_css_string(choice['href'])}]"
-            ).first.click()
-            await page.wait_for_timeout(300)
-            contents["chosen"] = choice["href"]
-            contents["hash"] = await page.evaluate("location.hash")
-            contents["closed"] = not await page.evaluate(
-                f"document.querySelector('{dialog}').open"
+    # at 800 px: both buttons open their dialog, Escape closes it
+    await page.set_viewport_size({"width": 800, "height": PHONE["height"]})
+    phone["800"] = {}
+    for which in ("primary", "secondary"):
+        opened = await page.evaluate(_OPEN_DIALOG_JS, which)
+        if opened.get("open"):
+            await page.keyboard.press("Escape")
+            await page.wait_for_timeout(200)
+            opened["closed"] = not await page.evaluate(
+                f"document.getElementById('pst-{which}-sidebar-modal').open"
             )
-        # at 800 px: both buttons open their dialog, Escape closes it
-        await page.set_viewport_size({"width": 800, "height": PHONE["height"]})
-        phone["800"] = {}
-        for which in ("primary", "secondary"):
-            opened = await page.evaluate(_OPEN_DIALOG_JS, which)
-            if opened.get("open"):
-                await page.keyboard.press("Escape")
-                await page.wait_for_timeout(200)
-                opened["closed"] = not await page.evaluate(
-                    f"document.getElementById('pst-{which}-sidebar-modal').open"
-                )
-            phone["800"][which] = opened
-        # back at 390 px: open the navigation, choose the next chapter, land there
-        await page.set_viewport_size(PHONE)
-        phone["nav"] = nav = await page.evaluate(_OPEN_DIALOG_JS, "primary")
-        wanted = f"/{target}.html" if target else None
-        choice = next(
-            (a for a in nav.get("links", []) if urlsplit(a["url"]).path == wanted), None
+        phone["800"][which] = opened
+    # back at 390 px: open the navigation, choose the next chapter, land there
+    await page.set_viewport_size(PHONE)
+    phone["nav"] = nav = await page.evaluate(_OPEN_DIALOG_JS, "primary")
+    wanted = f"/{target}.html" if target else None
+    choice = next(
+        (a for a in nav.get("links", []) if urlsplit(a["url"]).path == wanted), None
+    )
+    nav["target"] = target
+    if nav.get("open") and choice is not None:
+        dialog = "#pst-primary-sidebar-modal"
+        link = page.locator(f"{dialog} a[href={_css_string(choice['href'])}]").first
+        async with page.expect_navigation(wait_until="domcontentloaded"):
+            await link.click()
+        nav["landed"] = urlsplit(page.url).path
+        nav["title"] = await page.evaluate(
+            "(document.querySelector('.bd-article h1') || {}).textContent || ''"
         )
-        nav["target"] = target
-        if nav.get("open") and choice is not None:
-            dialog = "#pst-primary-sidebar-modal"
-            link = page.locator(f"{dialog} a[href={_css_string(choice['href'])}]").first
-            async with page.expect_navigation(wait_until="domcontentloaded"):
-                await link.click()
-            nav["landed"] = urlsplit(page.url).path
-            nav["title"] = await page.evaluate(
-                "(document.querySelector('.bd-article h1') || {}).textContent || ''"
-            )
-    finally:
-        await context.close()
 
 
 def _next_page(pages: list[str], page: str) -> str | None:
@@ -1190,7 +1190,6 @@ def _phone_of(visits, page) -> dict:
     assert not phone.get("error"), (
         f"{page}: the phone-width visit failed: {phone['error']}"
     )
-    assert not phone["errors"], f"{page}: errors at phone width: {phone['errors']}"
     return phone
 
 

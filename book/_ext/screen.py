@@ -6,6 +6,9 @@ pydata-sphinx-theme 0.17.1, docutils' HTML5 writer, Sphinx 7.4):
 * the search button in the header shows "Search Ctrl+K" but is named
   ``aria-label="Search"`` (axe ``label-content-name-mismatch``): the label is
   dropped, so the button is named by what it shows;
+* the colour-mode button, named "Color mode", shows the titles of its icons
+  ("Light", "Dark", "System Settings") as text (``label-content-name-mismatch``):
+  the icons become decorative (the button keeps its name and tooltip);
 * the navigation sidebar holds the book's title outside any landmark (axe
   ``region``): the sidebar becomes a named region;
 * the bibliography is ``<div role="list">`` of entries with the deprecated role
@@ -61,6 +64,17 @@ def fix_body(body: str) -> str:
     return _EMPTY_TH.sub(lambda m: f"<td{m['attrs']}>{m['inner']}</td>", body)
 
 
+# The colour-mode button's three icons carry a title ("Light", "Dark", "System
+# Settings"), which Font Awesome's script turns into SVG titles: visible text
+# of a button named "Color mode". The icons become decorative.
+_MODE_ICON = re.compile(
+    r'(<i class="theme-switch [^"]*" data-mode="\w+")\s+title="[^"]*"></i>'
+)
+_MODE_ICON_FIXED = re.compile(
+    r'<i class="theme-switch [^"]*" data-mode="\w+"\s+aria-hidden'
+)
+
+
 def fix_page(html: str) -> tuple[str, list[str]]:
     """The fixes to a whole written page: the fixed page and the fixes whose
     target was not found in it."""
@@ -70,6 +84,9 @@ def fix_page(html: str) -> tuple[str, list[str]]:
             html = html.replace(old, new)
         elif new not in html:
             missing.append(old)
+    html, n = _MODE_ICON.subn(r'\1 aria-hidden="true"></i>', html)
+    if n == 0 and not _MODE_ICON_FIXED.search(html):
+        missing.append('<i class="theme-switch ..." title="...">')
     return html, missing
 
 

@@ -77,9 +77,9 @@ HOST = "127.0.0.1"
 # Pages open at once. The work is CPU-bound (style, layout, MathJax): about 1 s of CPU for
 # a short page and 2-4 s for a long notebook page, 15-20 s for the whole book.
 CONCURRENCY = int(os.environ.get("CN_BROWSER_JOBS", "4"))
-PAGE_TIMEOUT = (
-    180.0  # seconds for one page, all checks included (generous: a loaded machine)
-)
+# Seconds for one page, all checks included: generous, for a loaded machine (8 sessions
+# on 2 cores made a long chapter take 185 s).
+PAGE_TIMEOUT = 480.0
 VIEWPORT = {"width": 1280, "height": 1000}  # a laptop: code must fit at this width
 PHONE = {"width": 390, "height": 844}  # a phone (CSS pixels)
 
@@ -476,11 +476,13 @@ async () => {
   const doc = document.documentElement;
   const out = {pageWidth: doc.scrollWidth, viewport: doc.clientWidth, wide: [], unmarked: []};
   for (const box of document.querySelectorAll(".bd-article div.math")) {
-    if (box.scrollWidth <= box.clientWidth + 1) continue;
-    const tex = (box.querySelector("mjx-container") || box).getAttribute("aria-label")
-      || box.textContent.slice(0, 60);
+    const scroller = box.querySelector("mjx-container") || box;  // what scrolls
+    if (scroller.scrollWidth <= scroller.clientWidth + 1) continue;
+    const tex = scroller.getAttribute("aria-label") || box.textContent.slice(0, 60);
     out.wide.push(tex);
-    if (!box.classList.contains("cn-scrolls") || box.tabIndex !== 0) out.unmarked.push(tex);
+    const hint = getComputedStyle(box, "::after").content;
+    if (!box.classList.contains("cn-scrolls") || scroller.tabIndex !== 0
+        || !/scroll/.test(hint)) out.unmarked.push(tex);
   }
   // what sticks out of the page to the right (for the message)
   out.overflowing = doc.scrollWidth > doc.clientWidth + 1 ? [...document.querySelectorAll(".bd-article *")]
@@ -636,10 +638,18 @@ async def _visit(
                 visit.layout = await page.evaluate(_LAYOUT_JS)
                 await page.evaluate(_axe_source())
                 visit.axe = await page.evaluate(_AXE_JS)
+                opened_in = await page.evaluate(
+                    "[document.documentElement.dataset.theme,"
+                    " document.documentElement.dataset.mode]"
+                )
                 visit.contrast = [
-                    await page.evaluate(_CONTRAST_JS, mode)
-                    for mode in ("light", "dark")
+                    await page.evaluate(_CONTRAST_JS, m) for m in ("light", "dark")
                 ]
+                await page.evaluate(  # back to the mode the page opened in
+                    "([t, m]) => Object.assign(document.documentElement.dataset,"
+                    " {theme: t, mode: m})",
+                    opened_in,
+                )
                 visit.phases["axe"] = time.perf_counter() - t
                 t = time.perf_counter()
                 visit.toggle = await page.evaluate(_DESKTOP_TOGGLE_JS)
@@ -715,12 +725,13 @@ async def _phone(page, visit: Visit, target: str | None) -> None:
     if nav.get("open") and choice is not None:
         dialog = "#pst-primary-sidebar-modal"
         link = page.locator(f"{dialog} a[href={_css_string(choice['href'])}]").first
-        async with page.expect_navigation(wait_until="domcontentloaded"):
+        # landed: the chapter's address and its title (not the rest of its loading)
+        async with page.expect_navigation(wait_until="commit"):
             await link.click()
         nav["landed"] = urlsplit(page.url).path
-        nav["title"] = await page.evaluate(
-            "(document.querySelector('.bd-article h1') || {}).textContent || ''"
-        )
+        heading = page.locator(".bd-article h1").first
+        await heading.wait_for(state="attached")
+        nav["title"] = await heading.text_content()
 
 
 def _next_page(pages: list[str], page: str) -> str | None:

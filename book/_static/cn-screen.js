@@ -17,7 +17,7 @@
  *    - wide window: the navigation toggle collapses / restores the sidebar.
  *    Each toggle tells its state (aria-expanded) and what it controls.
  * 2. Wide display equations scroll sideways inside their own box; the box is
- *    focusable (keyboard scrolling), named, and marked so that CSS shows a hint.
+ *    focusable (keyboard scrolling) and marked so that CSS shows a hint.
  * 3. Search excerpts: the excerpt under a search result is cut from the page's
  *    HTML, where a formula is still TeX ("\(\alpha_D\)"); formulas are turned
  *    into readable text (α_D) first.
@@ -138,20 +138,16 @@
   });
 
   // ------------------------------------------ 2. wide equations scroll, with a hint
+  // The theme lets a display equation's MathJax container (in div.math) scroll
+  // sideways. An equation wider than the column: its div.math gets .cn-scrolls
+  // (the CSS hint) and the container is focusable for keyboard scrolling (MathJax
+  // usually makes it so already). The container's own name (the formula) stays.
   function markWideMath() {
-    document.querySelectorAll("div.math, mjx-container[display='true']").forEach((box) => {
-      const wide = box.scrollWidth > box.clientWidth + 1;
+    document.querySelectorAll("div.math").forEach((box) => {
+      const scroller = box.querySelector("mjx-container") || box;
+      const wide = scroller.scrollWidth > scroller.clientWidth + 1;
       box.classList.toggle("cn-scrolls", wide);
-      if (wide) {
-        box.setAttribute("tabindex", "0");
-        box.setAttribute("role", "group");
-        box.setAttribute("aria-label", "Equation (wider than the page: scroll sideways)");
-      } else if (box.classList.contains("cn-was-wide")) {
-        box.removeAttribute("tabindex");
-        box.removeAttribute("role");
-        box.removeAttribute("aria-label");
-      }
-      box.classList.toggle("cn-was-wide", wide);
+      if (wide && scroller.tabIndex < 0) scroller.tabIndex = 0;
     });
   }
   onReady(() => {

@@ -23,7 +23,7 @@ EXECUTED     := $(NOTEBOOKS:notebooks/%=$(EXECUTED_DIR)/%)
 RUNNER       := book/_ext/executed_notebooks.py
 HELPERS      := $(wildcard helpers/*.py)
 
-.PHONY: all book executed test test-unit test-notebooks test-edits test-browser book-and-browser bench lab clean venv
+.PHONY: all book executed lint test test-unit test-notebooks test-edits test-browser book-and-browser bench lab clean venv
 
 all: test
 
@@ -47,7 +47,7 @@ book: $(STAMP)
 # Every notebook under nbval (two at a time; the book re-uses these runs), then, side by side
 # on the two cores, the unit tests and [render the book, open every page in headless Chromium].
 # Each part's output is printed in one piece when it ends (--output-sync).
-test: test-notebooks
+test: lint test-notebooks
 	$(MAKE) --no-print-directory -j2 --output-sync=target test-unit book-and-browser
 
 book-and-browser: $(STAMP)
@@ -68,6 +68,11 @@ test-notebooks: $(STAMP)
 	$(BOOK_ENV) CN_EXECUTED_DIR=$(EXECUTED_DIR) PYTHONPATH=book/_ext \
 	  $(BIN)/python -m pytest -p executed_notebooks --nbval-lax -n $(JOBS) --dist loadfile \
 	  $(shell printf '%s\n' $(NOTEBOOKS) | sort -r)
+
+# One formatter and linter for everything, notebooks included (configuration: pyproject.toml).
+lint: $(STAMP)
+	$(BIN)/ruff format --check --quiet .
+	$(BIN)/ruff check --quiet .
 
 # Every chapter with each student edit of tests/edits/ (interactive run to the end, strict
 # run fails on the claim it falsifies): two runs of a chapter per edit, several minutes.

@@ -452,13 +452,19 @@ async () => {
     .find(b => b.getBoundingClientRect().width > 0 && getComputedStyle(b).visibility !== "hidden");
   const out = {button: !!button, before: shown(), width: article.getBoundingClientRect().width};
   if (!button || !out.before) return out;
+  // the theme animates the sidebar out and in (0.3 s): wait for the end, up to 10 s
+  const until = async (done) => {
+    const t0 = Date.now();
+    while (!done() && Date.now() - t0 < 10000) await sleep(50);
+    await sleep(100);
+  };
   button.click();
-  await sleep(600);  // the theme animates the sidebar out (0.3 s)
+  await until(() => !shown() && article.getBoundingClientRect().width > out.width + 50);
   out.collapsed = !shown();
   out.wider = article.getBoundingClientRect().width > out.width + 50;
   out.expandedAfterCollapse = button.getAttribute("aria-expanded");
   button.click();
-  await sleep(600);
+  await until(shown);
   out.restored = shown();
   out.expandedAfterRestore = button.getAttribute("aria-expanded");
   return out;

@@ -23,14 +23,34 @@ through the DevTools protocol by Playwright (the Python package, with the system
   ``#anchor`` to an ``id`` in that file;
 * **network** -- no request leaves 127.0.0.1 (all requests are recorded), and no
   local request fails (a missing image, script or style sheet);
-* **console** -- no console message of level error, no uncaught exception.
+* **console** -- no console message of level error, no uncaught exception;
+* **code that fits** -- at a 1280 px window no code block (cell input or code in the
+  text; not a cell's printed output) scrolls sideways, and 88 columns of code fit the
+  code block's width;
+* **figures with words** -- every image of the article (figures, animation players)
+  has alt text that is a sentence (four or more words, a full stop, no file name) and
+  sits in a ``<figure>`` with a caption;
+* **axe-core** -- no critical or serious violation: every rule axe runs by default
+  (and label-content-name-mismatch) in the light colour mode, the colour rules also in
+  the dark mode (see _AXE_JS for how contrast is sampled);
+* **desktop toggle** -- the navigation button collapses the sidebar (the article gets
+  wider) and brings it back;
+* **phone** -- the same page resized to 390 px (PHONE): nothing makes the page wider
+  than the window, a display equation wider than the column scrolls in its own box
+  with a hint; the page-contents button opens the page's sections and choosing one
+  goes there and closes the list; at 800 px both buttons open their list and Escape
+  closes it; at 390 px the navigation button opens the book's contents and choosing
+  the next chapter there opens that chapter (the last check, since it leaves the page).
+
+One more test opens the search page and checks that its excerpts show no TeX.
 
 Chromium runs with every host name mapped to "not found" and a dead proxy for
 everything but the loopback address, so a page that relied on a CDN fails here in the
 same way whether or not the machine is online, and no request can leave the machine.
 
-A full-page screenshot of each page is saved as
-``book/_build/screenshots/<page>.png`` (``<page>`` is the document name, e.g.
+A full-page screenshot of each page (at 1280 px) is saved as
+``book/_build/screenshots/<page>.png``, and the first screen at 390 px as
+``book/_build/screenshots/phone/<page>.png`` (``<page>`` is the document name, e.g.
 ``notebooks/01-numerical-integration``): look at them. ``screenshots/report.json``
 lists, per page, the time spent and what was counted (formulas, images, animation
 frames, links, requests).
@@ -366,39 +386,27 @@ _LAYOUT_JS = r"""
 }
 """
 
-# axe-core, run in the page (its script is injected first). Every rule that axe runs by
-# default, plus label-content-name-mismatch (tagged experimental in axe 4.12, so off by
-# default; the issue found it on the theme's search buttons). Colour contrast is
-# checked by _CONTRAST_JS instead, in both colour modes.
+# axe-core in the page (its script injected first), in one colour mode ("light" or
+# "dark", as the theme's switch sets it). With all=true: every rule axe runs by
+# default, plus label-content-name-mismatch (tagged experimental in axe 4.12, so off
+# by default; the issue found it on the theme's search buttons); otherwise only the
+# colour rules (color-contrast, link-in-text-block), the rules whose outcome depends
+# on the colour mode. Checking the contrast of every text node of a long notebook
+# page takes axe about 20 s, so the colour rules check one element per distinct
+# combination of what decides the contrast: text colour, font size and weight,
+# opacity, text shadow, whether it is a link, and the background (colour and image)
+# of the nearest ancestor that paints one; elements that share all of these have the
+# same contrast. (Each axe.run costs a walk of the whole page, so one run per mode.)
 _AXE_JS = r"""
-async () => {
-  const r = await axe.run(document, {
-    resultTypes: ["violations"],
-    // no CSSOM preload: axe would fetch the style sheets again itself, and it
-    // resolves their @import URLs against the page (a 404 for /basic.css); the one
-    // rule that needs it (css-orientation-lock) has nothing to find in the book
-    preload: false,
-    rules: {"color-contrast": {enabled: false}, "link-in-text-block": {enabled: false},
-            "label-content-name-mismatch": {enabled: true}},
-  });
-  return {version: axe.version, violations: r.violations.map(v => ({
-    id: v.id, impact: v.impact, help: v.help,
-    nodes: v.nodes.map(n => n.target.join(" ") + " :: " + n.html.slice(0, 120))}))};
-}
-"""
-
-# axe's colour rules in one colour mode ("light" or "dark", as the theme's switch sets
-# it). Checking every text node of a long notebook page takes axe about 20 s, so the
-# rules run on one element per distinct combination of what decides the contrast:
-# text colour, font size and weight, opacity, text shadow, whether it is a link, and
-# the background (colour and image) of the nearest ancestor that paints one. Elements
-# that share all of these have the same contrast.
-_CONTRAST_JS = r"""
-async (mode) => {
+async ({mode, all}) => {
   const root = document.documentElement;
   root.dataset.theme = mode;
   root.dataset.mode = mode;
   await new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)));
+  for (const e of document.querySelectorAll("[data-cn-contrast], [data-cn-link]")) {
+    delete e.dataset.cnContrast;
+    delete e.dataset.cnLink;
+  }
   const seen = new Map();
   const background = (el) => {
     const chain = [];
@@ -417,7 +425,7 @@ async (mode) => {
     chain.forEach(e => seen.set(e, key));
     return key;
   };
-  const reps = new Map();
+  const reps = new Set();
   const walker = document.createTreeWalker(document.body, NodeFilter.SHOW_TEXT);
   let texts = 0;
   for (let n = walker.nextNode(); n; n = walker.nextNode()) {
@@ -425,18 +433,30 @@ async (mode) => {
     if (!n.nodeValue.trim() || !el || el.closest("script, style, noscript, template")) continue;
     texts += 1;
     const s = getComputedStyle(el);
+    const link = el.closest("a[href]");
     const key = [s.color, s.fontSize, s.fontWeight, s.opacity, s.textShadow,
-                 el.closest("a") ? "link" : "", background(el)].join("|");
-    if (!reps.has(key)) reps.set(key, el);
+                 link ? "link" : "", background(el)].join("|");
+    if (reps.has(key)) continue;
+    reps.add(key);
+    el.dataset.cnContrast = "";
+    if (link) link.dataset.cnLink = "";
   }
-  const r = await axe.run({include: [...reps.values()]}, {
-    runOnly: {type: "rule", values: ["color-contrast", "link-in-text-block"]},
+  axe.configure({rules: [{id: "color-contrast", selector: "[data-cn-contrast]"},
+                         {id: "link-in-text-block", selector: "a[data-cn-link]"}]});
+  const options = {
     resultTypes: ["violations"],
+    // no CSSOM preload: axe would fetch the style sheets again itself, and it
+    // resolves their @import URLs against the page (a 404 for /basic.css); the one
+    // rule that needs it (css-orientation-lock) has nothing to find in the book
     preload: false,
-  });
-  return {mode, texts, checked: reps.size, violations: r.violations.map(v => ({
-    id: v.id, impact: v.impact, help: v.help,
-    nodes: v.nodes.map(n => n.target.join(" ") + " :: " + ((n.any[0] || {}).message || ""))}))};
+  };
+  if (all) options.rules = {"label-content-name-mismatch": {enabled: true}};
+  else options.runOnly = {type: "rule", values: ["color-contrast", "link-in-text-block"]};
+  const r = await axe.run(document, options);
+  return {mode, all, texts, checked: reps.size, version: axe.version,
+          violations: r.violations.map(v => ({id: v.id, impact: v.impact, help: v.help,
+            nodes: v.nodes.map(n => n.target.join(" ") + " :: "
+              + ((n.any[0] || {}).message || n.html.slice(0, 120)))}))};
 }
 """
 
@@ -534,8 +554,7 @@ class Visit:
     )  # console errors and uncaught exceptions
     screenshot: Path | None = None
     layout: dict = field(default_factory=dict)  # code blocks and images (_LAYOUT_JS)
-    axe: dict = field(default_factory=dict)  # axe-core's violations (_AXE_JS)
-    contrast: list = field(default_factory=list)  # colour rules, light and dark
+    axe: dict = field(default_factory=dict)  # axe-core, light and dark (_AXE_JS)
     toggle: dict = field(default_factory=dict)  # the desktop sidebar toggle
     phone: dict = field(default_factory=dict)  # the page at 390 px and 800 px
     seconds: float = 0.0
@@ -643,14 +662,18 @@ async def _visit(
                 t = time.perf_counter()
                 visit.layout = await page.evaluate(_LAYOUT_JS)
                 await page.evaluate(_axe_source())
-                visit.axe = await page.evaluate(_AXE_JS)
                 opened_in = await page.evaluate(
                     "[document.documentElement.dataset.theme,"
                     " document.documentElement.dataset.mode]"
                 )
-                visit.contrast = [
-                    await page.evaluate(_CONTRAST_JS, m) for m in ("light", "dark")
-                ]
+                visit.axe = {
+                    "light": await page.evaluate(
+                        _AXE_JS, {"mode": "light", "all": True}
+                    ),
+                    "dark": await page.evaluate(
+                        _AXE_JS, {"mode": "dark", "all": False}
+                    ),
+                }
                 await page.evaluate(  # back to the mode the page opened in
                     "([t, m]) => Object.assign(document.documentElement.dataset,"
                     " {theme: t, mode: m})",
@@ -1171,20 +1194,23 @@ SERIOUS = ("critical", "serious")
 @pytest.mark.parametrize("page", PAGES)
 def test_axe_finds_no_serious_violation(built, visits, page):
     """axe-core (the version axe-playwright-python bundles): no critical or serious
-    violation, with every rule axe runs by default, and its colour rules in the
-    light and the dark colour mode."""
-    visit = _visit_of(visits, page)
-    assert visit.axe.get("version"), f"{page}: axe-core did not run"
-    assert [c["mode"] for c in visit.contrast] == ["light", "dark"]
-    assert all(c["checked"] > 0 for c in visit.contrast), visit.contrast
-    found = [(None, v) for v in visit.axe["violations"]] + [
-        (c["mode"], v) for c in visit.contrast for v in c["violations"]
+    violation, with every rule axe runs by default in the light colour mode, and its
+    colour rules in the dark mode too."""
+    axe = _visit_of(visits, page).axe
+    assert set(axe) == {"light", "dark"}, f"{page}: axe-core did not run: {axe}"
+    assert all(r["checked"] > 0 for r in axe.values()), f"{page}: no text checked"
+    serious = [
+        (mode, v)
+        for mode, r in axe.items()
+        for v in r["violations"]
+        if v["impact"] in SERIOUS
     ]
-    serious = [(mode, v) for mode, v in found if v["impact"] in SERIOUS]
-    assert not serious, f"{page}: axe-core {visit.axe['version']} finds:\n" + "\n".join(
-        f"  {v['impact']} {v['id']}{f' ({mode} mode)' if mode else ''}: {v['help']}; "
-        f"{len(v['nodes'])} element(s), e.g. {v['nodes'][0][:200]}"
-        for mode, v in serious
+    assert not serious, f"{page}: axe-core {axe['light']['version']} finds:\n" + (
+        "\n".join(
+            f"  {v['impact']} {v['id']} ({mode} mode): {v['help']}; "
+            f"{len(v['nodes'])} element(s), e.g. {v['nodes'][0][:200]}"
+            for mode, v in serious
+        )
     )
 
 

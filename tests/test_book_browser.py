@@ -1,4 +1,4 @@
-"""Open every page of the BUILT book in headless Chromium and check that it reads offline.
+"""Open every page of the BUILT book in headless Chromium; check that it reads offline.
 
 Run after `make book` (which writes book/_build/html), with ``pytest -m browser tests``;
 this test builds nothing itself.
@@ -94,8 +94,8 @@ NOTEBOOKS = (
 MATHJAX = "_static/mathjax/tex-chtml.js"
 REQUIRE = os.environ.get("CN_REQUIRE_BROWSER") == "1"
 HOST = "127.0.0.1"
-# Pages open at once. The work is CPU-bound (style, layout, MathJax): about 1 s of CPU for
-# a short page and 2-4 s for a long notebook page, 15-20 s for the whole book.
+# Pages open at once. The work is CPU-bound (style, layout, MathJax): about 1 s of CPU
+# for a short page and 2-4 s for a long notebook page, 15-20 s for the whole book.
 CONCURRENCY = int(os.environ.get("CN_BROWSER_JOBS", "4"))
 # Seconds for one page, all checks included: generous, for a loaded machine (8 sessions
 # on 2 cores made a long chapter take 185 s).
@@ -167,7 +167,8 @@ def _index_docnames(html: Path) -> list[str] | None:
 
 
 def _pages() -> list[str]:
-    """Document names to check (collected at import time): the built ones, then the toc's."""
+    """Document names to check (collected at import time): the built ones, then the
+    toc's."""
     names = (_index_docnames(HTML) or []) + _toc_docnames(BOOK / "_toc.yml")
     return list(dict.fromkeys(names)) or ["intro"]
 
@@ -227,7 +228,7 @@ class _Static(HTMLParser):
             self.animations += 1
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _static(path: Path) -> _Static:
     parser = _Static()
     parser.feed(path.read_text(encoding="utf-8", errors="replace"))
@@ -256,7 +257,9 @@ async ({notProse, frameWait}) => {
     try { await withTimeout(window.MathJax.startup.promise, 30000); }
     catch (e) { out.mathjaxError = String(e); }
   }
-  if (document.fonts && document.fonts.ready) await withTimeout(document.fonts.ready, 10000);
+  if (document.fonts && document.fonts.ready) {
+    await withTimeout(document.fonts.ready, 10000);
+  }
   // The TeX source of each typeset formula, to name it in messages.
   const texOf = new Map();
   try {
@@ -270,14 +273,18 @@ async ({notProse, frameWait}) => {
   };
   const math = [...document.querySelectorAll("span.math, div.math")];
   out.math = math.length;
-  out.mathUntypeset = math.filter(m => !m.querySelector("mjx-container")).map(m => m.textContent.slice(0, 100));
+  out.mathUntypeset = math.filter(m => !m.querySelector("mjx-container"))
+    .map(m => m.textContent.slice(0, 100));
   out.mjx = document.querySelectorAll("mjx-container").length;
-  out.mjxErrors = [...new Set([...document.querySelectorAll("mjx-merror, [data-mjx-error]")].map(
-    e => tex(e) + " -> " + (e.getAttribute("data-mjx-error") || e.getAttribute("title") || "error")))];
+  out.mjxErrors = [...new Set(
+    [...document.querySelectorAll("mjx-merror, [data-mjx-error]")]
+    .map(e => tex(e) + " -> "
+      + (e.getAttribute("data-mjx-error") || e.getAttribute("title") || "error")))];
   // An undefined macro is not an error for MathJax (its noundefined extension): it is
   // shown as red text.
   out.mjxUndefined = [...new Set([...document.querySelectorAll(
-    "mjx-container [style*='color: red'], mjx-container [style*='color:red']")].map(tex))];
+    "mjx-container [style*='color: red'], mjx-container [style*='color:red']")]
+    .map(tex))];
   const walker = document.createTreeWalker(document.body, NodeFilter.SHOW_TEXT);
   const prose = [];
   for (let n = walker.nextNode(); n; n = walker.nextNode()) {
@@ -301,13 +308,18 @@ async ({notProse, frameWait}) => {
   // ---- matplotlib jshtml players
   out.animations = [];
   for (const div of document.querySelectorAll("div.animation")) {
-    const r = {id: null, frames: 0, embedded: 0, badFrames: [], error: null, stepped: false, played: false};
+    const r = {id: null, frames: 0, embedded: 0, badFrames: [], error: null,
+               stepped: false, played: false};
     out.animations.push(r);
     const img = div.querySelector("img[id^='_anim_img']");
     if (!img) { r.error = "no <img id='_anim_img...'> in the player"; continue; }
     r.id = img.id.slice("_anim_img".length);
     const anim = window["anim" + r.id];
-    if (!anim || !anim.frames) { r.error = "the player object anim" + r.id + " was not created (its script did not run)"; continue; }
+    if (!anim || !anim.frames) {
+      r.error = "the player object anim" + r.id
+        + " was not created (its script did not run)";
+      continue;
+    }
     r.frames = anim.frames.length;
     for (let i = 0; i < anim.frames.length; i++) {
       const f = anim.frames[i];
@@ -316,7 +328,8 @@ async ({notProse, frameWait}) => {
       if (!(f.naturalWidth > 0)) r.badFrames.push(i);
     }
     const click = pattern => {
-      const b = [...div.querySelectorAll("button")].find(b => (b.getAttribute("onclick") || "").includes(pattern));
+      const b = [...div.querySelectorAll("button")]
+        .find(b => (b.getAttribute("onclick") || "").includes(pattern));
       if (b) b.click();
       return !!b;
     };
@@ -326,7 +339,8 @@ async ({notProse, frameWait}) => {
       if (r.frames > 1) {
         if (!click("next_frame")) { r.error = "no 'next frame' button"; continue; }
         try { await withTimeout(img.decode(), 5000); } catch (e) {}
-        r.stepped = anim.current_frame === 1 && img.src === anim.frames[1].src && img.naturalWidth > 0;
+        r.stepped = anim.current_frame === 1 && img.src === anim.frames[1].src
+          && img.naturalWidth > 0;
         if (!click("play_animation")) { r.error = "no 'play' button"; continue; }
         const t0 = Date.now();
         while (anim.current_frame <= 1 && Date.now() - t0 < frameWait) await sleep(50);
@@ -340,10 +354,12 @@ async ({notProse, frameWait}) => {
   }
 
   // ---- links and anchors
-  out.links = [...document.querySelectorAll("a[href]")].map(a => ({href: a.getAttribute("href"), url: a.href}));
+  out.links = [...document.querySelectorAll("a[href]")]
+    .map(a => ({href: a.getAttribute("href"), url: a.href}));
   out.ids = [...document.querySelectorAll("[id]")].map(e => e.id)
     .concat([...document.querySelectorAll("a[name]")].map(e => e.getAttribute("name")));
-  out.height = Math.max(document.documentElement.scrollHeight, document.body ? document.body.scrollHeight : 0);
+  out.height = Math.max(document.documentElement.scrollHeight,
+                        document.body ? document.body.scrollHeight : 0);
   return out;
 }
 """
@@ -359,18 +375,21 @@ _LAYOUT_JS = r"""
     out.codeBlocks += 1;
     if (pre.scrollWidth > pre.clientWidth + 1) {
       const lines = pre.textContent.split("\n");
-      out.code.push({first: lines[0].slice(0, 70), longest: Math.max(...lines.map(l => l.length)),
+      out.code.push({first: lines[0].slice(0, 70),
+                     longest: Math.max(...lines.map(l => l.length)),
                      scrollWidth: pre.scrollWidth, clientWidth: pre.clientWidth});
     }
   }
-  const pre = document.querySelector(".bd-article .cell_input pre, .bd-article div.highlight pre");
+  const pre = document.querySelector(
+    ".bd-article .cell_input pre, .bd-article div.highlight pre");
   if (pre) {  // the width of 88 characters of code, against the width the block offers
     const probe = document.createElement("span");
     probe.textContent = "x".repeat(88);
     pre.appendChild(probe);
     const style = getComputedStyle(pre);
     out.columns88 = probe.getBoundingClientRect().width;
-    out.codeWidth = pre.clientWidth - parseFloat(style.paddingLeft) - parseFloat(style.paddingRight);
+    out.codeWidth = pre.clientWidth - parseFloat(style.paddingLeft)
+      - parseFloat(style.paddingRight);
     out.codeFont = style.fontSize;
     probe.remove();
   }
@@ -378,9 +397,11 @@ _LAYOUT_JS = r"""
   for (const img of document.querySelectorAll(".bd-article img")) {
     const figure = img.closest("figure");
     const caption = figure && figure.querySelector("figcaption");
-    out.images.push({src: (img.getAttribute("src") || "").slice(0, 80), alt: img.getAttribute("alt"),
+    out.images.push({src: (img.getAttribute("src") || "").slice(0, 80),
+                     alt: img.getAttribute("alt"),
                      animation: !!img.closest("div.animation"),
-                     caption: caption ? caption.textContent.replace(/\s+/g, " ").trim() : null});
+                     caption: caption
+                       ? caption.textContent.replace(/\s+/g, " ").trim() : null});
   }
   return out;
 }
@@ -415,7 +436,8 @@ async ({mode, all}) => {
       if (seen.has(e)) { key = seen.get(e); break; }
       const s = getComputedStyle(e);
       const c = s.backgroundColor;
-      if (s.backgroundImage !== "none" || !(c === "transparent" || /,\s*0\)$/.test(c))) {
+      const clear = c === "transparent" || /,\s*0\)$/.test(c);
+      if (s.backgroundImage !== "none" || !clear) {
         key = c + " " + s.backgroundImage.slice(0, 80);
         seen.set(e, key);
         break;
@@ -430,7 +452,8 @@ async ({mode, all}) => {
   let texts = 0;
   for (let n = walker.nextNode(); n; n = walker.nextNode()) {
     const el = n.parentElement;
-    if (!n.nodeValue.trim() || !el || el.closest("script, style, noscript, template")) continue;
+    if (!n.nodeValue.trim() || !el) continue;
+    if (el.closest("script, style, noscript, template")) continue;
     texts += 1;
     const s = getComputedStyle(el);
     const link = el.closest("a[href]");
@@ -451,7 +474,9 @@ async ({mode, all}) => {
     preload: false,
   };
   if (all) options.rules = {"label-content-name-mismatch": {enabled: true}};
-  else options.runOnly = {type: "rule", values: ["color-contrast", "link-in-text-block"]};
+  else {
+    options.runOnly = {type: "rule", values: ["color-contrast", "link-in-text-block"]};
+  }
   const r = await axe.run(document, options);
   return {mode, all, texts, checked: reps.size, version: axe.version,
           violations: r.violations.map(v => ({id: v.id, impact: v.impact, help: v.help,
@@ -469,8 +494,10 @@ async () => {
   const shown = () => getComputedStyle(sidebar).visibility !== "hidden"
     && sidebar.getBoundingClientRect().right > 1;
   const button = [...document.querySelectorAll(".primary-toggle")]
-    .find(b => b.getBoundingClientRect().width > 0 && getComputedStyle(b).visibility !== "hidden");
-  const out = {button: !!button, before: shown(), width: article.getBoundingClientRect().width};
+    .find(b => b.getBoundingClientRect().width > 0
+      && getComputedStyle(b).visibility !== "hidden");
+  const out = {button: !!button, before: shown(),
+               width: article.getBoundingClientRect().width};
   if (!button || !out.before) return out;
   // the theme animates the sidebar out and in (0.3 s): wait for the end, up to 10 s
   const until = async (done) => {
@@ -496,11 +523,13 @@ async () => {
 _PHONE_LAYOUT_JS = r"""
 async () => {
   if (window.MathJax && MathJax.startup && MathJax.startup.promise) {
-    await Promise.race([MathJax.startup.promise, new Promise(r => setTimeout(r, 30000))]);
+    await Promise.race([MathJax.startup.promise,
+                        new Promise(r => setTimeout(r, 30000))]);
   }
   await new Promise(r => setTimeout(r, 100));
   const doc = document.documentElement;
-  const out = {pageWidth: doc.scrollWidth, viewport: doc.clientWidth, wide: [], unmarked: []};
+  const out = {pageWidth: doc.scrollWidth, viewport: doc.clientWidth,
+               wide: [], unmarked: []};
   for (const box of document.querySelectorAll(".bd-article div.math")) {
     const scroller = box.querySelector("mjx-container") || box;  // what scrolls
     if (scroller.scrollWidth <= scroller.clientWidth + 1) continue;
@@ -511,10 +540,14 @@ async () => {
         || !/scroll/.test(hint)) out.unmarked.push(tex);
   }
   // what sticks out of the page to the right (for the message)
-  out.overflowing = doc.scrollWidth > doc.clientWidth + 1 ? [...document.querySelectorAll(".bd-article *")]
+  const edge = doc.clientWidth + 1;
+  const all = [...document.querySelectorAll(".bd-article *")];
+  out.overflowing = doc.scrollWidth <= edge ? [] : all
     .filter(e => e.getBoundingClientRect().right > doc.clientWidth + 1)
-    .filter(e => !e.parentElement || e.parentElement.getBoundingClientRect().right <= doc.clientWidth + 1)
-    .slice(0, 5).map(e => e.tagName.toLowerCase() + "." + [...e.classList].join(".")) : [];
+    .filter(e => !e.parentElement
+      || e.parentElement.getBoundingClientRect().right <= edge)
+    .slice(0, 5)
+    .map(e => e.tagName.toLowerCase() + "." + [...e.classList].join("."));
   return out;
 }
 """
@@ -523,15 +556,19 @@ async () => {
 _OPEN_DIALOG_JS = r"""
 async (which) => {
   const sleep = ms => new Promise(r => setTimeout(r, ms));
-  const visible = b => b.getBoundingClientRect().width > 0 && getComputedStyle(b).visibility !== "hidden";
+  const visible = b => b.getBoundingClientRect().width > 0
+    && getComputedStyle(b).visibility !== "hidden";
   const button = [...document.querySelectorAll("." + which + "-toggle")].find(visible);
   const dialog = document.getElementById("pst-" + which + "-sidebar-modal");
   if (!button) return {button: false};
   button.click();
   await sleep(200);
-  const links = dialog ? [...dialog.querySelectorAll("a[href]")].filter(a => a.getBoundingClientRect().height > 0) : [];
-  return {button: true, open: !!(dialog && dialog.open), expanded: button.getAttribute("aria-expanded"),
-          links: links.map(a => ({href: a.getAttribute("href"), url: a.href, text: a.textContent.trim()}))};
+  const links = !dialog ? [] : [...dialog.querySelectorAll("a[href]")]
+    .filter(a => a.getBoundingClientRect().height > 0);
+  return {button: true, open: !!(dialog && dialog.open),
+          expanded: button.getAttribute("aria-expanded"),
+          links: links.map(a => ({href: a.getAttribute("href"), url: a.href,
+                                  text: a.textContent.trim()}))};
 }
 """
 
@@ -847,7 +884,8 @@ class _Quiet(http.server.SimpleHTTPRequestHandler):
 def built() -> Path:
     if not (HTML / "index.html").is_file() or _index_docnames(HTML) is None:
         _unavailable(
-            f"the book is not built ({HTML / 'index.html'} or searchindex.js missing; run `make book`)"
+            f"the book is not built ({HTML / 'index.html'} or searchindex.js "
+            "missing; run `make book`)"
         )
     return HTML
 
@@ -872,13 +910,15 @@ def playwright_available() -> None:
         import playwright.async_api  # noqa: F401
     except ImportError:
         _unavailable(
-            "the playwright package is not installed (it is in environment.txt; `make venv`)"
+            "the playwright package is not installed (it is in environment.txt; "
+            "`make venv`)"
         )
 
 
 @pytest.fixture(scope="session")
 def server(built):
-    """The built HTML on http://127.0.0.1:<free port>, served from a background thread."""
+    """The built HTML on http://127.0.0.1:<free port>, served from a background
+    thread."""
     handler = functools.partial(_Quiet, directory=str(built))
     httpd = http.server.ThreadingHTTPServer((HOST, 0), handler)
     httpd.daemon_threads = True
@@ -896,7 +936,8 @@ def server(built):
 
 @pytest.fixture(scope="session")
 def visits(built, chromium, playwright_available, server) -> dict[str, Visit]:
-    """Every page opened in headless Chromium (CONCURRENCY at a time), with what it did."""
+    """Every page opened in headless Chromium (CONCURRENCY at a time), with what it
+    did."""
     base, port = server
     pages = [p for p in PAGES if (built / f"{p}.html").is_file()]
     if SHOTS.is_dir():
@@ -955,7 +996,8 @@ def test_every_toc_entry_and_every_notebook_has_a_page(built):
         assert "intro.html" in front.refresh, front.refresh
     unbuilt = [d for d in toc if not (built / f"{d}.html").is_file() or d not in index]
     assert not unbuilt, (
-        f"_toc.yml entries without a built page (stale build? run `make book`): {unbuilt}"
+        "_toc.yml entries without a built page (stale build? run `make book`): "
+        f"{unbuilt}"
     )
     stray = [d for d in index if d not in toc]
     assert not stray, f"built pages that _toc.yml does not list (stale build?): {stray}"
@@ -1010,17 +1052,20 @@ def test_math_is_typeset(built, visits, page):
         problems.append(f"MathJax failed: {r['mathjaxError']}")
     if r["mathUntypeset"]:
         problems.append(
-            f"{len(r['mathUntypeset'])} of {r['math']} formulas not typeset: {r['mathUntypeset'][:5]}"
+            f"{len(r['mathUntypeset'])} of {r['math']} formulas not typeset: "
+            f"{r['mathUntypeset'][:5]}"
         )
     if r["mjxErrors"]:
         problems.append(f"formulas that are TeX errors: {r['mjxErrors'][:5]}")
     if r["mjxUndefined"]:
         problems.append(
-            f"formulas with undefined TeX macros (shown in red): {r['mjxUndefined'][:5]}"
+            "formulas with undefined TeX macros (shown in red): "
+            f"{r['mjxUndefined'][:5]}"
         )
     prose = r["prose"]
     problems += [
-        f"raw TeX {label} in the visible text: ...{prose[max(0, m.start() - 40) : m.end() + 40]!r}..."
+        f"raw TeX {label} in the visible text: "
+        f"...{prose[max(0, m.start() - 40) : m.end() + 40]!r}..."
         for label, pattern in RAW_TEX
         for m in pattern.finditer(prose)
     ][:10]
@@ -1047,7 +1092,8 @@ def test_images_and_animations_load(built, visits, page):
         assert p["error"] is None, f"{name}: {p['error']}"
         assert p["frames"] > 0, f"{name} has no frames"
         assert p["embedded"] == p["frames"], (
-            f"{name}: {p['frames'] - p['embedded']} of {p['frames']} frames are not embedded images"
+            f"{name}: {p['frames'] - p['embedded']} of {p['frames']} frames are not "
+            "embedded images"
         )
         assert not p["badFrames"], (
             f"{name}: frames that do not decode: {p['badFrames'][:10]}"
@@ -1076,10 +1122,10 @@ def test_internal_links_resolve(built, visits, page):
         if target.is_dir():
             target = target / "index.html"
         if not target.is_file():
-            broken.append(
-                f"{href!r}: {target.relative_to(built) if target.is_relative_to(built) else target} "
-                "does not exist"
+            shown = (
+                target.relative_to(built) if target.is_relative_to(built) else target
             )
+            broken.append(f"{href!r}: {shown} does not exist")
             continue
         anchor = unquote(parts.fragment)
         if not anchor:
@@ -1130,7 +1176,8 @@ def test_screenshot_saved(built, visits, page):
     assert width >= VIEWPORT["width"] and height >= min(
         VIEWPORT["height"], visit.report["height"]
     ), (
-        f"{shot} is {width}x{height}, the page {VIEWPORT['width']}x{visit.report['height']}"
+        f"{shot} is {width}x{height}, the page "
+        f"{VIEWPORT['width']}x{visit.report['height']}"
     )
 
 
@@ -1256,7 +1303,8 @@ def test_phone_navigation_opens_and_navigates(built, visits, page):
     if contents.get("button"):
         assert contents["open"] and contents["links"], f"{page}: contents: {contents}"
         assert contents["hash"] == contents["chosen"] and contents["closed"], (
-            f"{page}: choosing a section did not go there and close the list: {contents}"
+            f"{page}: choosing a section did not go there and close the list: "
+            f"{contents}"
         )
     for which, opened in phone["800"].items():
         if which == "secondary" and not opened.get("button"):

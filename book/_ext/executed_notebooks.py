@@ -89,7 +89,7 @@ def execute(src: Path, dst: Path) -> float:
     return wall
 
 
-# --- pytest plugin: keep nbval's outputs -----------------------------------------------
+# --- pytest plugin: keep nbval's outputs ------------------------------------------
 
 
 def _target(item: Any) -> Path | None:

@@ -1,4 +1,4 @@
-"""Open every page of the BUILT book in headless Chromium and check that it reads offline.
+"""Open every page of the BUILT book in headless Chromium; check that it reads offline.
 
 Run after `make book` (which writes book/_build/html), with ``pytest -m browser tests``;
 this test builds nothing itself.
@@ -23,14 +23,34 @@ through the DevTools protocol by Playwright (the Python package, with the system
   ``#anchor`` to an ``id`` in that file;
 * **network** -- no request leaves 127.0.0.1 (all requests are recorded), and no
   local request fails (a missing image, script or style sheet);
-* **console** -- no console message of level error, no uncaught exception.
+* **console** -- no console message of level error, no uncaught exception;
+* **code that fits** -- at a 1280 px window no code block (cell input or code in the
+  text; not a cell's printed output) scrolls sideways, and 88 columns of code fit the
+  code block's width;
+* **figures with words** -- every image of the article (figures, animation players)
+  has alt text that is a sentence (four or more words, a full stop, no file name) and
+  sits in a ``<figure>`` with a caption;
+* **axe-core** -- no critical or serious violation: every rule axe runs by default
+  (and label-content-name-mismatch) in the light colour mode, the colour rules also in
+  the dark mode (see _AXE_JS for how contrast is sampled);
+* **desktop toggle** -- the navigation button collapses the sidebar (the article gets
+  wider) and brings it back;
+* **phone** -- the same page resized to 390 px (PHONE): nothing makes the page wider
+  than the window, a display equation wider than the column scrolls in its own box
+  with a hint; the page-contents button opens the page's sections and choosing one
+  goes there and closes the list; at 800 px both buttons open their list and Escape
+  closes it; at 390 px the navigation button opens the book's contents and choosing
+  the next chapter there opens that chapter (the last check, since it leaves the page).
+
+One more test opens the search page and checks that its excerpts show no TeX.
 
 Chromium runs with every host name mapped to "not found" and a dead proxy for
 everything but the loopback address, so a page that relied on a CDN fails here in the
 same way whether or not the machine is online, and no request can leave the machine.
 
-A full-page screenshot of each page is saved as
-``book/_build/screenshots/<page>.png`` (``<page>`` is the document name, e.g.
+A full-page screenshot of each page (at 1280 px) is saved as
+``book/_build/screenshots/<page>.png``, and the first screen at 390 px as
+``book/_build/screenshots/phone/<page>.png`` (``<page>`` is the document name, e.g.
 ``notebooks/01-numerical-integration``): look at them. ``screenshots/report.json``
 lists, per page, the time spent and what was counted (formulas, images, animation
 frames, links, requests).
@@ -74,8 +94,8 @@ NOTEBOOKS = (
 MATHJAX = "_static/mathjax/tex-chtml.js"
 REQUIRE = os.environ.get("CN_REQUIRE_BROWSER") == "1"
 HOST = "127.0.0.1"
-# Pages open at once. The work is CPU-bound (style, layout, MathJax): about 1 s of CPU for
-# a short page and 2-4 s for a long notebook page, 15-20 s for the whole book.
+# Pages open at once. The work is CPU-bound (style, layout, MathJax): about 1 s of CPU
+# for a short page and 2-4 s for a long notebook page, 15-20 s for the whole book.
 CONCURRENCY = int(os.environ.get("CN_BROWSER_JOBS", "4"))
 # Seconds for one page, all checks included: generous, for a loaded machine (8 sessions
 # on 2 cores made a long chapter take 185 s).
@@ -147,7 +167,8 @@ def _index_docnames(html: Path) -> list[str] | None:
 
 
 def _pages() -> list[str]:
-    """Document names to check (collected at import time): the built ones, then the toc's."""
+    """Document names to check (collected at import time): the built ones, then the
+    toc's."""
     names = (_index_docnames(HTML) or []) + _toc_docnames(BOOK / "_toc.yml")
     return list(dict.fromkeys(names)) or ["intro"]
 
@@ -207,7 +228,7 @@ class _Static(HTMLParser):
             self.animations += 1
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _static(path: Path) -> _Static:
     parser = _Static()
     parser.feed(path.read_text(encoding="utf-8", errors="replace"))
@@ -236,7 +257,9 @@ async ({notProse, frameWait}) => {
     try { await withTimeout(window.MathJax.startup.promise, 30000); }
     catch (e) { out.mathjaxError = String(e); }
   }
-  if (document.fonts && document.fonts.ready) await withTimeout(document.fonts.ready, 10000);
+  if (document.fonts && document.fonts.ready) {
+    await withTimeout(document.fonts.ready, 10000);
+  }
   // The TeX source of each typeset formula, to name it in messages.
   const texOf = new Map();
   try {
@@ -250,14 +273,18 @@ async ({notProse, frameWait}) => {
   };
   const math = [...document.querySelectorAll("span.math, div.math")];
   out.math = math.length;
-  out.mathUntypeset = math.filter(m => !m.querySelector("mjx-container")).map(m => m.textContent.slice(0, 100));
+  out.mathUntypeset = math.filter(m => !m.querySelector("mjx-container"))
+    .map(m => m.textContent.slice(0, 100));
   out.mjx = document.querySelectorAll("mjx-container").length;
-  out.mjxErrors = [...new Set([...document.querySelectorAll("mjx-merror, [data-mjx-error]")].map(
-    e => tex(e) + " -> " + (e.getAttribute("data-mjx-error") || e.getAttribute("title") || "error")))];
+  out.mjxErrors = [...new Set(
+    [...document.querySelectorAll("mjx-merror, [data-mjx-error]")]
+    .map(e => tex(e) + " -> "
+      + (e.getAttribute("data-mjx-error") || e.getAttribute("title") || "error")))];
   // An undefined macro is not an error for MathJax (its noundefined extension): it is
   // shown as red text.
   out.mjxUndefined = [...new Set([...document.querySelectorAll(
-    "mjx-container [style*='color: red'], mjx-container [style*='color:red']")].map(tex))];
+    "mjx-container [style*='color: red'], mjx-container [style*='color:red']")]
+    .map(tex))];
   const walker = document.createTreeWalker(document.body, NodeFilter.SHOW_TEXT);
   const prose = [];
   for (let n = walker.nextNode(); n; n = walker.nextNode()) {
@@ -281,13 +308,18 @@ async ({notProse, frameWait}) => {
   // ---- matplotlib jshtml players
   out.animations = [];
   for (const div of document.querySelectorAll("div.animation")) {
-    const r = {id: null, frames: 0, embedded: 0, badFrames: [], error: null, stepped: false, played: false};
+    const r = {id: null, frames: 0, embedded: 0, badFrames: [], error: null,
+               stepped: false, played: false};
     out.animations.push(r);
     const img = div.querySelector("img[id^='_anim_img']");
     if (!img) { r.error = "no <img id='_anim_img...'> in the player"; continue; }
     r.id = img.id.slice("_anim_img".length);
     const anim = window["anim" + r.id];
-    if (!anim || !anim.frames) { r.error = "the player object anim" + r.id + " was not created (its script did not run)"; continue; }
+    if (!anim || !anim.frames) {
+      r.error = "the player object anim" + r.id
+        + " was not created (its script did not run)";
+      continue;
+    }
     r.frames = anim.frames.length;
     for (let i = 0; i < anim.frames.length; i++) {
       const f = anim.frames[i];
@@ -296,7 +328,8 @@ async ({notProse, frameWait}) => {
       if (!(f.naturalWidth > 0)) r.badFrames.push(i);
     }
     const click = pattern => {
-      const b = [...div.querySelectorAll("button")].find(b => (b.getAttribute("onclick") || "").includes(pattern));
+      const b = [...div.querySelectorAll("button")]
+        .find(b => (b.getAttribute("onclick") || "").includes(pattern));
       if (b) b.click();
       return !!b;
     };
@@ -306,7 +339,8 @@ async ({notProse, frameWait}) => {
       if (r.frames > 1) {
         if (!click("next_frame")) { r.error = "no 'next frame' button"; continue; }
         try { await withTimeout(img.decode(), 5000); } catch (e) {}
-        r.stepped = anim.current_frame === 1 && img.src === anim.frames[1].src && img.naturalWidth > 0;
+        r.stepped = anim.current_frame === 1 && img.src === anim.frames[1].src
+          && img.naturalWidth > 0;
         if (!click("play_animation")) { r.error = "no 'play' button"; continue; }
         const t0 = Date.now();
         while (anim.current_frame <= 1 && Date.now() - t0 < frameWait) await sleep(50);
@@ -320,10 +354,12 @@ async ({notProse, frameWait}) => {
   }
 
   // ---- links and anchors
-  out.links = [...document.querySelectorAll("a[href]")].map(a => ({href: a.getAttribute("href"), url: a.href}));
+  out.links = [...document.querySelectorAll("a[href]")]
+    .map(a => ({href: a.getAttribute("href"), url: a.href}));
   out.ids = [...document.querySelectorAll("[id]")].map(e => e.id)
     .concat([...document.querySelectorAll("a[name]")].map(e => e.getAttribute("name")));
-  out.height = Math.max(document.documentElement.scrollHeight, document.body ? document.body.scrollHeight : 0);
+  out.height = Math.max(document.documentElement.scrollHeight,
+                        document.body ? document.body.scrollHeight : 0);
   return out;
 }
 """
@@ -339,18 +375,21 @@ _LAYOUT_JS = r"""
     out.codeBlocks += 1;
     if (pre.scrollWidth > pre.clientWidth + 1) {
       const lines = pre.textContent.split("\n");
-      out.code.push({first: lines[0].slice(0, 70), longest: Math.max(...lines.map(l => l.length)),
+      out.code.push({first: lines[0].slice(0, 70),
+                     longest: Math.max(...lines.map(l => l.length)),
                      scrollWidth: pre.scrollWidth, clientWidth: pre.clientWidth});
     }
   }
-  const pre = document.querySelector(".bd-article .cell_input pre, .bd-article div.highlight pre");
+  const pre = document.querySelector(
+    ".bd-article .cell_input pre, .bd-article div.highlight pre");
   if (pre) {  // the width of 88 characters of code, against the width the block offers
     const probe = document.createElement("span");
     probe.textContent = "x".repeat(88);
     pre.appendChild(probe);
     const style = getComputedStyle(pre);
     out.columns88 = probe.getBoundingClientRect().width;
-    out.codeWidth = pre.clientWidth - parseFloat(style.paddingLeft) - parseFloat(style.paddingRight);
+    out.codeWidth = pre.clientWidth - parseFloat(style.paddingLeft)
+      - parseFloat(style.paddingRight);
     out.codeFont = style.fontSize;
     probe.remove();
   }
@@ -358,47 +397,37 @@ _LAYOUT_JS = r"""
   for (const img of document.querySelectorAll(".bd-article img")) {
     const figure = img.closest("figure");
     const caption = figure && figure.querySelector("figcaption");
-    out.images.push({src: (img.getAttribute("src") || "").slice(0, 80), alt: img.getAttribute("alt"),
+    out.images.push({src: (img.getAttribute("src") || "").slice(0, 80),
+                     alt: img.getAttribute("alt"),
                      animation: !!img.closest("div.animation"),
-                     caption: caption ? caption.textContent.replace(/\s+/g, " ").trim() : null});
+                     caption: caption
+                       ? caption.textContent.replace(/\s+/g, " ").trim() : null});
   }
   return out;
 }
 """
 
-# axe-core, run in the page (its script is injected first). Every rule that axe runs by
-# default, plus label-content-name-mismatch (tagged experimental in axe 4.12, so off by
-# default; the issue found it on the theme's search buttons). Colour contrast is
-# checked by _CONTRAST_JS instead, in both colour modes.
+# axe-core in the page (its script injected first), in one colour mode ("light" or
+# "dark", as the theme's switch sets it). With all=true: every rule axe runs by
+# default, plus label-content-name-mismatch (tagged experimental in axe 4.12, so off
+# by default; the issue found it on the theme's search buttons); otherwise only the
+# colour rules (color-contrast, link-in-text-block), the rules whose outcome depends
+# on the colour mode. Checking the contrast of every text node of a long notebook
+# page takes axe about 20 s, so the colour rules check one element per distinct
+# combination of what decides the contrast: text colour, font size and weight,
+# opacity, text shadow, whether it is a link, and the background (colour and image)
+# of the nearest ancestor that paints one; elements that share all of these have the
+# same contrast. (Each axe.run costs a walk of the whole page, so one run per mode.)
 _AXE_JS = r"""
-async () => {
-  const r = await axe.run(document, {
-    resultTypes: ["violations"],
-    // no CSSOM preload: axe would fetch the style sheets again itself, and it
-    // resolves their @import URLs against the page (a 404 for /basic.css); the one
-    // rule that needs it (css-orientation-lock) has nothing to find in the book
-    preload: false,
-    rules: {"color-contrast": {enabled: false}, "link-in-text-block": {enabled: false},
-            "label-content-name-mismatch": {enabled: true}},
-  });
-  return {version: axe.version, violations: r.violations.map(v => ({
-    id: v.id, impact: v.impact, help: v.help,
-    nodes: v.nodes.map(n => n.target.join(" ") + " :: " + n.html.slice(0, 120))}))};
-}
-"""
-
-# axe's colour rules in one colour mode ("light" or "dark", as the theme's switch sets
-# it). Checking every text node of a long notebook page takes axe about 20 s, so the
-# rules run on one element per distinct combination of what decides the contrast:
-# text colour, font size and weight, opacity, text shadow, whether it is a link, and
-# the background (colour and image) of the nearest ancestor that paints one. Elements
-# that share all of these have the same contrast.
-_CONTRAST_JS = r"""
-async (mode) => {
+async ({mode, all}) => {
   const root = document.documentElement;
   root.dataset.theme = mode;
   root.dataset.mode = mode;
   await new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)));
+  for (const e of document.querySelectorAll("[data-cn-contrast], [data-cn-link]")) {
+    delete e.dataset.cnContrast;
+    delete e.dataset.cnLink;
+  }
   const seen = new Map();
   const background = (el) => {
     const chain = [];
@@ -407,7 +436,8 @@ async (mode) => {
       if (seen.has(e)) { key = seen.get(e); break; }
       const s = getComputedStyle(e);
       const c = s.backgroundColor;
-      if (s.backgroundImage !== "none" || !(c === "transparent" || /,\s*0\)$/.test(c))) {
+      const clear = c === "transparent" || /,\s*0\)$/.test(c);
+      if (s.backgroundImage !== "none" || !clear) {
         key = c + " " + s.backgroundImage.slice(0, 80);
         seen.set(e, key);
         break;
@@ -417,26 +447,41 @@ async (mode) => {
     chain.forEach(e => seen.set(e, key));
     return key;
   };
-  const reps = new Map();
+  const reps = new Set();
   const walker = document.createTreeWalker(document.body, NodeFilter.SHOW_TEXT);
   let texts = 0;
   for (let n = walker.nextNode(); n; n = walker.nextNode()) {
     const el = n.parentElement;
-    if (!n.nodeValue.trim() || !el || el.closest("script, style, noscript, template")) continue;
+    if (!n.nodeValue.trim() || !el) continue;
+    if (el.closest("script, style, noscript, template")) continue;
     texts += 1;
     const s = getComputedStyle(el);
+    const link = el.closest("a[href]");
     const key = [s.color, s.fontSize, s.fontWeight, s.opacity, s.textShadow,
-                 el.closest("a") ? "link" : "", background(el)].join("|");
-    if (!reps.has(key)) reps.set(key, el);
+                 link ? "link" : "", background(el)].join("|");
+    if (reps.has(key)) continue;
+    reps.add(key);
+    el.dataset.cnContrast = "";
+    if (link) link.dataset.cnLink = "";
   }
-  const r = await axe.run({include: [...reps.values()]}, {
-    runOnly: {type: "rule", values: ["color-contrast", "link-in-text-block"]},
+  axe.configure({rules: [{id: "color-contrast", selector: "[data-cn-contrast]"},
+                         {id: "link-in-text-block", selector: "a[data-cn-link]"}]});
+  const options = {
     resultTypes: ["violations"],
+    // no CSSOM preload: axe would fetch the style sheets again itself, and it
+    // resolves their @import URLs against the page (a 404 for /basic.css); the one
+    // rule that needs it (css-orientation-lock) has nothing to find in the book
     preload: false,
-  });
-  return {mode, texts, checked: reps.size, violations: r.violations.map(v => ({
-    id: v.id, impact: v.impact, help: v.help,
-    nodes: v.nodes.map(n => n.target.join(" ") + " :: " + ((n.any[0] || {}).message || ""))}))};
+  };
+  if (all) options.rules = {"label-content-name-mismatch": {enabled: true}};
+  else {
+    options.runOnly = {type: "rule", values: ["color-contrast", "link-in-text-block"]};
+  }
+  const r = await axe.run(document, options);
+  return {mode, all, texts, checked: reps.size, version: axe.version,
+          violations: r.violations.map(v => ({id: v.id, impact: v.impact, help: v.help,
+            nodes: v.nodes.map(n => n.target.join(" ") + " :: "
+              + ((n.any[0] || {}).message || n.html.slice(0, 120)))}))};
 }
 """
 
@@ -449,16 +494,24 @@ async () => {
   const shown = () => getComputedStyle(sidebar).visibility !== "hidden"
     && sidebar.getBoundingClientRect().right > 1;
   const button = [...document.querySelectorAll(".primary-toggle")]
-    .find(b => b.getBoundingClientRect().width > 0 && getComputedStyle(b).visibility !== "hidden");
-  const out = {button: !!button, before: shown(), width: article.getBoundingClientRect().width};
+    .find(b => b.getBoundingClientRect().width > 0
+      && getComputedStyle(b).visibility !== "hidden");
+  const out = {button: !!button, before: shown(),
+               width: article.getBoundingClientRect().width};
   if (!button || !out.before) return out;
+  // the theme animates the sidebar out and in (0.3 s): wait for the end, up to 10 s
+  const until = async (done) => {
+    const t0 = Date.now();
+    while (!done() && Date.now() - t0 < 10000) await sleep(50);
+    await sleep(100);
+  };
   button.click();
-  await sleep(600);  // the theme animates the sidebar out (0.3 s)
+  await until(() => !shown() && article.getBoundingClientRect().width > out.width + 50);
   out.collapsed = !shown();
   out.wider = article.getBoundingClientRect().width > out.width + 50;
   out.expandedAfterCollapse = button.getAttribute("aria-expanded");
   button.click();
-  await sleep(600);
+  await until(shown);
   out.restored = shown();
   out.expandedAfterRestore = button.getAttribute("aria-expanded");
   return out;
@@ -470,11 +523,13 @@ async () => {
 _PHONE_LAYOUT_JS = r"""
 async () => {
   if (window.MathJax && MathJax.startup && MathJax.startup.promise) {
-    await Promise.race([MathJax.startup.promise, new Promise(r => setTimeout(r, 30000))]);
+    await Promise.race([MathJax.startup.promise,
+                        new Promise(r => setTimeout(r, 30000))]);
   }
   await new Promise(r => setTimeout(r, 100));
   const doc = document.documentElement;
-  const out = {pageWidth: doc.scrollWidth, viewport: doc.clientWidth, wide: [], unmarked: []};
+  const out = {pageWidth: doc.scrollWidth, viewport: doc.clientWidth,
+               wide: [], unmarked: []};
   for (const box of document.querySelectorAll(".bd-article div.math")) {
     const scroller = box.querySelector("mjx-container") || box;  // what scrolls
     if (scroller.scrollWidth <= scroller.clientWidth + 1) continue;
@@ -485,10 +540,14 @@ async () => {
         || !/scroll/.test(hint)) out.unmarked.push(tex);
   }
   // what sticks out of the page to the right (for the message)
-  out.overflowing = doc.scrollWidth > doc.clientWidth + 1 ? [...document.querySelectorAll(".bd-article *")]
+  const edge = doc.clientWidth + 1;
+  const all = [...document.querySelectorAll(".bd-article *")];
+  out.overflowing = doc.scrollWidth <= edge ? [] : all
     .filter(e => e.getBoundingClientRect().right > doc.clientWidth + 1)
-    .filter(e => !e.parentElement || e.parentElement.getBoundingClientRect().right <= doc.clientWidth + 1)
-    .slice(0, 5).map(e => e.tagName.toLowerCase() + "." + [...e.classList].join(".")) : [];
+    .filter(e => !e.parentElement
+      || e.parentElement.getBoundingClientRect().right <= edge)
+    .slice(0, 5)
+    .map(e => e.tagName.toLowerCase() + "." + [...e.classList].join("."));
   return out;
 }
 """
@@ -497,15 +556,19 @@ async () => {
 _OPEN_DIALOG_JS = r"""
 async (which) => {
   const sleep = ms => new Promise(r => setTimeout(r, ms));
-  const visible = b => b.getBoundingClientRect().width > 0 && getComputedStyle(b).visibility !== "hidden";
+  const visible = b => b.getBoundingClientRect().width > 0
+    && getComputedStyle(b).visibility !== "hidden";
   const button = [...document.querySelectorAll("." + which + "-toggle")].find(visible);
   const dialog = document.getElementById("pst-" + which + "-sidebar-modal");
   if (!button) return {button: false};
   button.click();
   await sleep(200);
-  const links = dialog ? [...dialog.querySelectorAll("a[href]")].filter(a => a.getBoundingClientRect().height > 0) : [];
-  return {button: true, open: !!(dialog && dialog.open), expanded: button.getAttribute("aria-expanded"),
-          links: links.map(a => ({href: a.getAttribute("href"), url: a.href, text: a.textContent.trim()}))};
+  const links = !dialog ? [] : [...dialog.querySelectorAll("a[href]")]
+    .filter(a => a.getBoundingClientRect().height > 0);
+  return {button: true, open: !!(dialog && dialog.open),
+          expanded: button.getAttribute("aria-expanded"),
+          links: links.map(a => ({href: a.getAttribute("href"), url: a.href,
+                                  text: a.textContent.trim()}))};
 }
 """
 
@@ -528,8 +591,7 @@ class Visit:
     )  # console errors and uncaught exceptions
     screenshot: Path | None = None
     layout: dict = field(default_factory=dict)  # code blocks and images (_LAYOUT_JS)
-    axe: dict = field(default_factory=dict)  # axe-core's violations (_AXE_JS)
-    contrast: list = field(default_factory=list)  # colour rules, light and dark
+    axe: dict = field(default_factory=dict)  # axe-core, light and dark (_AXE_JS)
     toggle: dict = field(default_factory=dict)  # the desktop sidebar toggle
     phone: dict = field(default_factory=dict)  # the page at 390 px and 800 px
     seconds: float = 0.0
@@ -637,14 +699,18 @@ async def _visit(
                 t = time.perf_counter()
                 visit.layout = await page.evaluate(_LAYOUT_JS)
                 await page.evaluate(_axe_source())
-                visit.axe = await page.evaluate(_AXE_JS)
                 opened_in = await page.evaluate(
                     "[document.documentElement.dataset.theme,"
                     " document.documentElement.dataset.mode]"
                 )
-                visit.contrast = [
-                    await page.evaluate(_CONTRAST_JS, m) for m in ("light", "dark")
-                ]
+                visit.axe = {
+                    "light": await page.evaluate(
+                        _AXE_JS, {"mode": "light", "all": True}
+                    ),
+                    "dark": await page.evaluate(
+                        _AXE_JS, {"mode": "dark", "all": False}
+                    ),
+                }
                 await page.evaluate(  # back to the mode the page opened in
                     "([t, m]) => Object.assign(document.documentElement.dataset,"
                     " {theme: t, mode: m})",
@@ -818,7 +884,8 @@ class _Quiet(http.server.SimpleHTTPRequestHandler):
 def built() -> Path:
     if not (HTML / "index.html").is_file() or _index_docnames(HTML) is None:
         _unavailable(
-            f"the book is not built ({HTML / 'index.html'} or searchindex.js missing; run `make book`)"
+            f"the book is not built ({HTML / 'index.html'} or searchindex.js "
+            "missing; run `make book`)"
         )
     return HTML
 
@@ -843,13 +910,15 @@ def playwright_available() -> None:
         import playwright.async_api  # noqa: F401
     except ImportError:
         _unavailable(
-            "the playwright package is not installed (it is in environment.txt; `make venv`)"
+            "the playwright package is not installed (it is in environment.txt; "
+            "`make venv`)"
         )
 
 
 @pytest.fixture(scope="session")
 def server(built):
-    """The built HTML on http://127.0.0.1:<free port>, served from a background thread."""
+    """The built HTML on http://127.0.0.1:<free port>, served from a background
+    thread."""
     handler = functools.partial(_Quiet, directory=str(built))
     httpd = http.server.ThreadingHTTPServer((HOST, 0), handler)
     httpd.daemon_threads = True
@@ -867,7 +936,8 @@ def server(built):
 
 @pytest.fixture(scope="session")
 def visits(built, chromium, playwright_available, server) -> dict[str, Visit]:
-    """Every page opened in headless Chromium (CONCURRENCY at a time), with what it did."""
+    """Every page opened in headless Chromium (CONCURRENCY at a time), with what it
+    did."""
     base, port = server
     pages = [p for p in PAGES if (built / f"{p}.html").is_file()]
     if SHOTS.is_dir():
@@ -926,7 +996,8 @@ def test_every_toc_entry_and_every_notebook_has_a_page(built):
         assert "intro.html" in front.refresh, front.refresh
     unbuilt = [d for d in toc if not (built / f"{d}.html").is_file() or d not in index]
     assert not unbuilt, (
-        f"_toc.yml entries without a built page (stale build? run `make book`): {unbuilt}"
+        "_toc.yml entries without a built page (stale build? run `make book`): "
+        f"{unbuilt}"
     )
     stray = [d for d in index if d not in toc]
     assert not stray, f"built pages that _toc.yml does not list (stale build?): {stray}"
@@ -981,17 +1052,20 @@ def test_math_is_typeset(built, visits, page):
         problems.append(f"MathJax failed: {r['mathjaxError']}")
     if r["mathUntypeset"]:
         problems.append(
-            f"{len(r['mathUntypeset'])} of {r['math']} formulas not typeset: {r['mathUntypeset'][:5]}"
+            f"{len(r['mathUntypeset'])} of {r['math']} formulas not typeset: "
+            f"{r['mathUntypeset'][:5]}"
         )
     if r["mjxErrors"]:
         problems.append(f"formulas that are TeX errors: {r['mjxErrors'][:5]}")
     if r["mjxUndefined"]:
         problems.append(
-            f"formulas with undefined TeX macros (shown in red): {r['mjxUndefined'][:5]}"
+            "formulas with undefined TeX macros (shown in red): "
+            f"{r['mjxUndefined'][:5]}"
         )
     prose = r["prose"]
     problems += [
-        f"raw TeX {label} in the visible text: ...{prose[max(0, m.start() - 40) : m.end() + 40]!r}..."
+        f"raw TeX {label} in the visible text: "
+        f"...{prose[max(0, m.start() - 40) : m.end() + 40]!r}..."
         for label, pattern in RAW_TEX
         for m in pattern.finditer(prose)
     ][:10]
@@ -1018,7 +1092,8 @@ def test_images_and_animations_load(built, visits, page):
         assert p["error"] is None, f"{name}: {p['error']}"
         assert p["frames"] > 0, f"{name} has no frames"
         assert p["embedded"] == p["frames"], (
-            f"{name}: {p['frames'] - p['embedded']} of {p['frames']} frames are not embedded images"
+            f"{name}: {p['frames'] - p['embedded']} of {p['frames']} frames are not "
+            "embedded images"
         )
         assert not p["badFrames"], (
             f"{name}: frames that do not decode: {p['badFrames'][:10]}"
@@ -1047,10 +1122,10 @@ def test_internal_links_resolve(built, visits, page):
         if target.is_dir():
             target = target / "index.html"
         if not target.is_file():
-            broken.append(
-                f"{href!r}: {target.relative_to(built) if target.is_relative_to(built) else target} "
-                "does not exist"
+            shown = (
+                target.relative_to(built) if target.is_relative_to(built) else target
             )
+            broken.append(f"{href!r}: {shown} does not exist")
             continue
         anchor = unquote(parts.fragment)
         if not anchor:
@@ -1101,7 +1176,8 @@ def test_screenshot_saved(built, visits, page):
     assert width >= VIEWPORT["width"] and height >= min(
         VIEWPORT["height"], visit.report["height"]
     ), (
-        f"{shot} is {width}x{height}, the page {VIEWPORT['width']}x{visit.report['height']}"
+        f"{shot} is {width}x{height}, the page "
+        f"{VIEWPORT['width']}x{visit.report['height']}"
     )
 
 
@@ -1165,20 +1241,23 @@ SERIOUS = ("critical", "serious")
 @pytest.mark.parametrize("page", PAGES)
 def test_axe_finds_no_serious_violation(built, visits, page):
     """axe-core (the version axe-playwright-python bundles): no critical or serious
-    violation, with every rule axe runs by default, and its colour rules in the
-    light and the dark colour mode."""
-    visit = _visit_of(visits, page)
-    assert visit.axe.get("version"), f"{page}: axe-core did not run"
-    assert [c["mode"] for c in visit.contrast] == ["light", "dark"]
-    assert all(c["checked"] > 0 for c in visit.contrast), visit.contrast
-    found = [(None, v) for v in visit.axe["violations"]] + [
-        (c["mode"], v) for c in visit.contrast for v in c["violations"]
+    violation, with every rule axe runs by default in the light colour mode, and its
+    colour rules in the dark mode too."""
+    axe = _visit_of(visits, page).axe
+    assert set(axe) == {"light", "dark"}, f"{page}: axe-core did not run: {axe}"
+    assert all(r["checked"] > 0 for r in axe.values()), f"{page}: no text checked"
+    serious = [
+        (mode, v)
+        for mode, r in axe.items()
+        for v in r["violations"]
+        if v["impact"] in SERIOUS
     ]
-    serious = [(mode, v) for mode, v in found if v["impact"] in SERIOUS]
-    assert not serious, f"{page}: axe-core {visit.axe['version']} finds:\n" + "\n".join(
-        f"  {v['impact']} {v['id']}{f' ({mode} mode)' if mode else ''}: {v['help']}; "
-        f"{len(v['nodes'])} element(s), e.g. {v['nodes'][0][:200]}"
-        for mode, v in serious
+    assert not serious, f"{page}: axe-core {axe['light']['version']} finds:\n" + (
+        "\n".join(
+            f"  {v['impact']} {v['id']} ({mode} mode): {v['help']}; "
+            f"{len(v['nodes'])} element(s), e.g. {v['nodes'][0][:200]}"
+            for mode, v in serious
+        )
     )
 
 
@@ -1224,7 +1303,8 @@ def test_phone_navigation_opens_and_navigates(built, visits, page):
     if contents.get("button"):
         assert contents["open"] and contents["links"], f"{page}: contents: {contents}"
         assert contents["hash"] == contents["chosen"] and contents["closed"], (
-            f"{page}: choosing a section did not go there and close the list: {contents}"
+            f"{page}: choosing a section did not go there and close the list: "
+            f"{contents}"
         )
     for which, opened in phone["800"].items():
         if which == "secondary" and not opened.get("button"):

@@ -11,6 +11,8 @@ module                        what it holds
 :mod:`.tracking`              what a tracking experiment measures and draws:
                               the links of the arm, error, torque and cost
                               summaries of a run
+:mod:`.figures`               chapter 11's figures, results table and the
+                              animation of the arm (loads matplotlib)
 ============================  ================================================
 
 Every public name is importable from here:
@@ -26,6 +28,20 @@ from .dynamics import (
     phantom_inertia_solve,
     phantom_inverse_dynamics,
     phantom_potential,
+)
+from .figures import (
+    ArmAnimation,
+    RunSummary,
+    TrackingRun,
+    arm_animation,
+    plot_dynamic_error,
+    plot_eigenvalues,
+    plot_paths,
+    plot_prediction,
+    plot_tip_errors,
+    plot_torques,
+    summarise_run,
+    summary_table,
 )
 from .kinematics import (
     PhantomParams,
@@ -59,4 +75,16 @@ __all__ = [
     "SampledReference",
     "arm_points",
     "tip_error",
+    "TrackingRun",
+    "RunSummary",
+    "summarise_run",
+    "summary_table",
+    "plot_eigenvalues",
+    "plot_paths",
+    "plot_tip_errors",
+    "plot_dynamic_error",
+    "plot_torques",
+    "plot_prediction",
+    "ArmAnimation",
+    "arm_animation",
 ]

@@ -256,8 +256,9 @@ def plot_paths(
         ax.plot(*p[0, :2], "ko", ms=4)
         ax.annotate("start", p[0, :2], textcoords="offset points", xytext=(5, 5))
         ax.set(aspect="equal", xlabel="x (m)", title=name)
+        ax.xaxis.set_major_locator(plt.MultipleLocator(0.05))
     axes[0, 0].set_ylabel("y (m)")
-    axes[0, 0].legend(loc="upper right")
+    ax_z.plot([], [], color="k", lw=3, alpha=0.25, label="reference (top)")
     for name, r in runs.items():
         m = r.t <= t_z
         z = phantom_fk(r.X[m, :3], params)[:, 2]
@@ -282,7 +283,7 @@ def plot_tip_errors(
         ax.semilogy(r.t[i], 1e3 * r.tip_err[i] + 1e-12, color=colors[name], label=name)
     _pulse(ax, pulse, pulse_label)
     ax.set(ylim=(1e-9, 1e3), xlabel="t (s)", ylabel=r"tip error $|p - p_d|$ (mm)")
-    ax.legend(loc="upper right")
+    ax.legend(loc="lower left")
     return fig
 
 
@@ -318,7 +319,7 @@ def plot_torques(
     y_lims: tuple[float, float] = (2.2, 0.45),
 ) -> Any:
     """Each joint's torque: the first ``t_split`` s, then the rest, with the limits."""
-    fig, axes = plt.subplots(3, 2, figsize=(6.0, 8.0), width_ratios=[1, 2])
+    fig, axes = plt.subplots(3, 2, figsize=(6.0, 8.0), width_ratios=[1, 1.6])
     t_end = max(float(r.t[-1]) for r in runs.values())
     spans = ((0.0, t_split, y_lims[0]), (t_split, t_end, y_lims[1]))
     for i in range(3):
@@ -335,13 +336,14 @@ def plot_torques(
                 ax.axhline(lim, color="k", ls=ls, lw=1, label=lab)
                 ax.axhline(-lim, color="k", ls=ls, lw=1)
             ax.set(xlim=(t_lo, t_hi), ylim=(-y_lim, y_lim))
-        off = [
-            f"{nm} peak {np.abs(r.tau[:, i]).max():.1f} N m (off scale)"
-            for nm, r in runs.items()
-            if np.abs(r.tau[:, i]).max() > y_lims[0]
-        ]
-        if off:
-            axes[i, 0].annotate("\n".join(off), (0.03, 0.06), xycoords="axes fraction")
+        for m, (nm, r) in enumerate(runs.items()):  # peaks off the scale, in words
+            peak = np.abs(r.tau[:, i]).max()
+            if peak > y_lims[0]:
+                xy = (0.3, 0.06 + 0.12 * m)
+                ax = axes[i, 0]
+                ax.annotate(
+                    f"peak {peak:.1f}", xy, xycoords="axes fraction", color=colors[nm]
+                )
         axes[i, 0].set_ylabel(rf"$\tau_{i + 1}$ (N m)")
     axes[0, 0].set_title(f"first {1e3 * t_split:g} ms")
     axes[0, 1].set_title("afterwards")

@@ -35,7 +35,6 @@ __all__ = [
     "RunSummary",
     "summarise_run",
     "summary_table",
-    "plot_idx",
     "plot_eigenvalues",
     "plot_paths",
     "plot_tip_errors",
@@ -209,7 +208,7 @@ def summary_table(summaries: Mapping[str, RunSummary]) -> str:
     return "\n".join(lines)
 
 
-def plot_idx(t: np.ndarray, n_max: int = 4000, head: float = 0.1) -> np.ndarray:
+def _plot_idx(t: np.ndarray, n_max: int = 4000, head: float = 0.1) -> np.ndarray:
     """Indices to plot: every sample before ``head`` s, then at most ``n_max``."""
     first = np.flatnonzero(t < head)
     tail = np.flatnonzero(t >= head)
@@ -279,7 +278,7 @@ def plot_tip_errors(
     """The tip error of each run, in mm, on a logarithmic scale."""
     fig, ax = plt.subplots()
     for name, r in runs.items():
-        i = plot_idx(r.t)
+        i = _plot_idx(r.t)
         ax.semilogy(r.t[i], 1e3 * r.tip_err[i] + 1e-12, color=colors[name], label=name)
     _pulse(ax, pulse, pulse_label)
     ax.set(ylim=(1e-9, 1e3), xlabel="t (s)", ylabel=r"tip error $|p - p_d|$ (mm)")
@@ -294,7 +293,7 @@ def plot_dynamic_error(
     n = len(runs)
     fig, axes = plt.subplots(2 * n, 1, figsize=(6.0, 3.75 + 2.75 * (2 * n - 1)))
     for row, (name, r) in enumerate(runs.items()):
-        k = plot_idx(r.t)
+        k = _plot_idx(r.t)
         ax_s, ax_i = axes[2 * row], axes[2 * row + 1]
         for i in range(3):
             ax_s.plot(r.t[k], r.s[k, i], label=f"$s_{i + 1}$")
@@ -326,7 +325,7 @@ def plot_torques(
         for col, (t_lo, t_hi, y_lim) in enumerate(spans):
             ax = axes[i, col]
             for name, r in runs.items():
-                k = plot_idx(r.t)
+                k = _plot_idx(r.t)
                 k = k[(r.t[k] >= t_lo) & (r.t[k] <= t_hi)]
                 ax.plot(r.t[k], r.tau[k, i], color=colors[name], lw=1.2, label=name)
             for lim, ls, lab in (

@@ -87,7 +87,7 @@ def test_package_exports_match_the_modules():
             "pid",
             "metrics",
         ),
-        "phantom": ("kinematics", "dynamics", "trajectories", "tracking"),
+        "phantom": ("kinematics", "dynamics", "trajectories", "tracking", "figures"),
     }
     homes: dict[str, str] = {}
     for pkg, subs in files.items():

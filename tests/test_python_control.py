@@ -44,17 +44,15 @@ import pytest
 from scipy.linalg import solve_continuous_are
 from scipy.signal import place_poles
 
-from helpers import (
-    PendulumParams,
+from helpers import rk4
+from helpers.lmi import h2_state_feedback, hinf_state_feedback
+from helpers.metrics import step_metrics
+from helpers.pendulum import PendulumParams, pendulum
+from helpers.quadcopter import (
     QuadParams,
     closed_loop_norms,
-    h2_state_feedback,
-    hinf_state_feedback,
     linearize_hover,
-    pendulum,
     performance_channels,
-    rk4,
-    step_metrics,
 )
 
 APPENDIX = Path(__file__).resolve().parents[1] / "book" / "python-control.md"
@@ -244,7 +242,7 @@ def rov_control_response(name: str, ax_name: str) -> np.ndarray:
 
 @dataclass(frozen=True)
 class StepComparison:
-    book: dict[str, float]  # helpers.step_metrics on the book's simulation
+    book: dict[str, float]  # helpers.metrics.step_metrics on the book's simulation
     pc: dict[str, float]  # control.step_info, python-control's response and conventions
 
 

@@ -1,0 +1,613 @@
+"""Solve, certify, and the fallback ladder of :mod:`helpers.lmi`."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import cvxpy as cp
+import numpy as np
+
+from . import _scaling
+from ._base import (
+    InfeasibleError,
+    LMIError,
+    Synthesis,
+    Timings,
+    VerificationError,
+    _check_stabilizable,
+)
+from ._blocks import _check_blocks, _sym
+
+
+def _solve(
+    prob: cp.Problem, solver: str, options: Mapping[str, Any], what: str
+) -> float:
+    """Solve, gate on the status, return the wall time of ``prob.solve``."""
+    t0 = time.perf_counter()
+    try:
+        prob.solve(solver=solver, **options)
+    except TypeError as exc:  # an option the solver does not know
+        raise ValueError(
+            f"solver_options: {solver} rejected an option ({exc})"
+        ) from None
+    except cp.error.SolverError as exc:
+        raise LMIError(
+            f"{what}: solver {solver} failed without a status ({exc}); the problem may "
+            "be "
+            "badly scaled or infeasible",
+            status="solver_error",
+        ) from None
+    dt = time.perf_counter() - t0
+    if prob.status in (cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE):
+        raise InfeasibleError(
+            f"{what}: the LMIs are infeasible (solver {solver} status "
+            f"{prob.status!r}); "
+            "is (A, B1) stabilisable at every vertex, and is the requested bound "
+            "achievable?",
+            status=prob.status,
+        )
+    if prob.status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
+        raise LMIError(
+            f"{what}: solver {solver} returned status {prob.status!r}, not 'optimal'",
+            status=prob.status,
+        )
+    # 'optimal_inaccurate' goes on to the independent check, which decides; the
+    # result reports the status either way.
+    return dt
+
+
+_WHAT = {
+    "hinf": "H-infinity synthesis",
+    "h2": "H2 synthesis",
+    "l1": "peak-to-peak synthesis",
+    "mixed": "mixed H-infinity/H2 synthesis",
+}
+
+
+class _Clock:
+    """Accumulates the stage times of one synthesis (see :class:`Timings`)."""
+
+    def __init__(self) -> None:
+        self.start = time.perf_counter()
+        self.stages = dict(construction=0.0, compile=0.0, solve=0.0, verify=0.0)
+
+    def add(self, stage: str, seconds: float) -> None:
+        self.stages[stage] += float(seconds)
+
+    def timings(self) -> Timings:
+        return Timings(**self.stages, total=time.perf_counter() - self.start)
+
+
+@dataclass
+class _Program:
+    """One cvxpy problem of a synthesis, with the handles needed to read its
+    solution."""
+
+    prob: cp.Problem
+    X: Any
+    Y: Any
+    level: Any
+    aux: dict[str, Any]
+
+
+def _identity(x: float) -> float:
+    return x
+
+
+@dataclass(frozen=True)
+class _Spec:
+    """What one synthesis solves.
+
+    Its kind, the vertices, the dimensions, the cvxpy builder
+    ``build(X, Y, verts) -> (constraints, level, aux)``, the same LMIs in numpy
+    ``numeric(v, X, Y, values)``, and the maps between the solver's level and
+    the reported norm (e.g. trace Q and its square root).
+    """
+
+    kind: str
+    verts: list[dict[str, np.ndarray]]
+    dims: dict[str, int]
+    build: Callable[..., tuple[list, Any, dict]]
+    numeric: Callable[[dict, np.ndarray, np.ndarray, dict], list]
+    level_to_norm: Callable[[float], float] = _identity
+    norm_to_level: Callable[[float], float] = _identity
+
+
+def _program(
+    dims: dict[str, int],
+    build: Callable[..., tuple[list, Any, dict]],
+    verts: list[dict[str, np.ndarray]],
+    margin: float,
+    level_cap: float | None,
+    clock: _Clock,
+) -> _Program:
+    """Build the problem: the method's LMIs, ``X >= margin I``, and the objective.
+
+    Without ``level_cap`` the objective is the level (gamma, trace Q, zeta). With
+    it, the level is capped and the objective is kappa with ``|Y|^2 <= kappa``,
+    ``X >= I / kappa`` (small gains).
+    """
+    t0 = time.perf_counter()
+    n, nu = dims["n"], dims["nu"]
+    X = cp.Variable((n, n), symmetric=True)
+    Y = cp.Variable((nu, n))
+    cons, level, aux = build(X, Y, verts)
+    cons.append(X >> margin * np.eye(n))
+    if level_cap is None:
+        objective = cp.Minimize(level)
+    else:
+        kappa = cp.Variable(nonneg=True)
+        cons += [
+            level <= level_cap,
+            cp.bmat([[kappa * np.eye(nu), Y], [Y.T, np.eye(n)]]) >> 0,  # |Y|^2 <= kappa
+            cp.bmat([[X, np.eye(n)], [np.eye(n), kappa * np.eye(n)]])
+            >> 0,  # X >= I / kappa
+        ]
+        objective = cp.Minimize(kappa)
+        aux = dict(aux, kappa=kappa)
+    prog = _Program(cp.Problem(objective, cons), X, Y, level, aux)
+    clock.add("construction", time.perf_counter() - t0)
+    return prog
+
+
+def _run(
+    prog: _Program,
+    solver: str,
+    options: Mapping[str, Any],
+    what: str,
+    clock: _Clock,
+    level_to_norm: Callable[[float], float],
+) -> tuple[np.ndarray, np.ndarray, float, dict[str, Any], float]:
+    """Solve ``prog`` (status-gated) and read X, Y, the level and the auxiliary
+    values."""
+    prob = prog.prob
+    stats_before = (
+        prob.solver_stats
+    )  # a re-solved problem keeps the previous stats until the solver returns
+    try:
+        wall = _solve(prob, solver, options, what)
+    except LMIError as exc:
+        lv = prog.level.value  # current only when the solver returned a status
+        if (
+            exc.status not in (None, "solver_error")
+            and exc.value is None
+            and lv is not None
+            and np.isfinite(lv)
+        ):
+            exc.value = level_to_norm(float(lv))
+        raise
+    finally:
+        if prob.compilation_time is not None:
+            clock.add("compile", prob.compilation_time)
+        stats = prob.solver_stats
+        if (
+            stats is not None
+            and stats is not stats_before
+            and stats.solve_time is not None
+        ):
+            clock.add("solve", stats.solve_time)
+    vals = {
+        k: (np.asarray(a.value) if not np.isscalar(a.value) else float(a.value))
+        for k, a in prog.aux.items()
+    }
+    return (
+        np.asarray(prog.X.value),
+        np.asarray(prog.Y.value),
+        float(prog.level.value),
+        vals,
+        wall,
+    )
+
+
+def _certify(
+    what: str,
+    verts: list[dict[str, np.ndarray]],
+    numeric: Callable,
+    X: np.ndarray,
+    Y: np.ndarray,
+    vals: dict[str, Any],
+    margin: float,
+    value: float,
+    clock: _Clock,
+) -> tuple[np.ndarray, np.ndarray, float, tuple[np.ndarray, ...], float]:
+    """The independent check (numpy only), on the plant as the caller gave it.
+
+    Every LMI block rebuilt from ``(X, Y)`` and the scalars must be definite
+    with the right sign, by more than the rounding errors of the check relative
+    to the block's own data (:func:`_check_blocks`); ``K = Y X^{-1}``; every
+    ``A_i + B1_i K`` Hurwitz. Returns X, K, the worst eigenvalue, the poles and
+    the relative margin achieved.
+    """
+    t0 = time.perf_counter()
+    try:
+        X = _sym(X)
+        blocks = [b for v in verts for b in numeric(v, X, Y, vals)]
+        blocks.append((X, +1))
+        worst, relative, ok = _check_blocks(blocks)
+        if not ok:
+            why = (
+                f"worst eigenvalue {worst:.3g} >= 0"
+                if not worst < 0
+                else f"definite by {-relative:.2g} of its data only, within rounding"
+            )
+            raise VerificationError(
+                f"{what}: the returned (X, Y) do not satisfy the LMIs strictly ({why}; "
+                f"margin {margin:g})",
+                status=cp.OPTIMAL,
+                value=value,
+                worst_lmi_eig=worst,
+            )
+        try:
+            K = np.linalg.solve(X, Y.T).T  # Y X^{-1}, X symmetric
+        except np.linalg.LinAlgError:
+            raise VerificationError(
+                f"{what}: X is singular, no gain can be formed",
+                status=cp.OPTIMAL,
+                value=value,
+                worst_lmi_eig=worst,
+            ) from None
+        poles = tuple(np.linalg.eigvals(v["A"] + v["B1"] @ K) for v in verts)
+        worst_re = max(float(p.real.max()) for p in poles)
+        if not worst_re < 0:
+            raise VerificationError(
+                f"{what}: A + B1 K is not Hurwitz at every vertex (max Re = "
+                f"{worst_re:.3g})",
+                status=cp.OPTIMAL,
+                value=value,
+                worst_lmi_eig=worst,
+            )
+    finally:
+        clock.add("verify", time.perf_counter() - t0)
+    return X, K, worst, poles, relative
+
+
+#: Tighter Clarabel tolerances for the second rung of the ladder.
+_TIGHT = {
+    "CLARABEL": {
+        "tol_gap_abs": 1e-10,
+        "tol_gap_rel": 1e-10,
+        "tol_feas": 1e-10,
+        "max_iter": 400,
+    }
+}
+#: How far above the solver's (uncertified) value the third rung fixes the bound.
+_BOUND_STEPS = (1e-6, 1e-5, 1e-4)
+
+
+def _reason(exc: LMIError) -> str:
+    if isinstance(exc, VerificationError):
+        w = exc.worst_lmi_eig
+        return "its point fails the independent check" + (
+            f" (an LMI violated by {w:.2g})" if w is not None else ""
+        )
+    if exc.status == "solver_error":
+        return "the solver stopped without an answer"
+    return f"the solver returned status {exc.status!r}"
+
+
+def _synthesize(
+    spec: _Spec,
+    *,
+    bound: float | None,
+    backoff: float | None,
+    margin: float,
+    solver: str,
+    solver_options: Mapping[str, Any],
+    known: Mapping[str, Any] | None = None,
+) -> Synthesis:
+    """Solve, verify, and return the result with its timings; on failure, climb the
+    ladder.
+
+    The ladder (each step recorded in ``extra["steps"]``, and on the exception's
+    ``steps``): (1) the problem as asked, on the plant as given, unless its data
+    are badly scaled (:func:`_scaling.badly_scaled`), in which case on the
+    balanced plant; (2) the same on the other one (balanced, or unscaled); (3)
+    tighter solver tolerances, on both; (4) when the optimum was asked for, the
+    bound fixed 1e-6, 1e-5, then 1e-4 (relative) above the solver's uncertified
+    value, with small gains as the objective (this keeps X away from singular,
+    where the infimum sits). Nothing after a certified rung runs. Every point is
+    mapped back and certified on the original plant (:func:`_certify`). When a
+    requested bound cannot be certified, the optimum is computed to tell whether
+    the bound is below it (then :class:`InfeasibleError`). ``known`` holds values
+    the numeric check needs that are not solver variables (a sweep's lambda).
+    """
+    kind, verts, dims, build, numeric = (
+        spec.kind,
+        spec.verts,
+        spec.dims,
+        spec.build,
+        spec.numeric,
+    )
+    level_to_norm, norm_to_level = spec.level_to_norm, spec.norm_to_level
+    clock = _Clock()
+    what = _WHAT[kind]
+    extra: dict[str, Any] = {"vertices": len(verts)}
+    steps: list[str] = []
+    tight = dict(_TIGHT.get(solver, {}), **solver_options)
+    known = dict(known or {})  # values the numeric check needs besides the solver's
+
+    bal = _scaling.balance(verts)
+    up_front = _scaling.badly_scaled(*bal)
+    # the first solve: unscaled, unless the data are badly scaled; the other
+    # scaling (if it differs) is a rung of the ladder
+    first_scale = bal if up_front else None
+    scales = [first_scale]
+    if not _scaling.trivial(*bal):
+        scales.append(None if up_front else bal)
+    used: dict[str, Any] = {}
+
+    def attempt(cap, options, label, scale):
+        vs = verts if scale is None else _scaling.apply(verts, *scale)
+        prog = _program(dims, build, vs, margin, cap, clock)
+        try:
+            X, Y, level, vals, dt = _run(
+                prog, solver, options, what, clock, level_to_norm
+            )
+            vals = dict(known, **vals)
+            if scale is not None:
+                X, Y = _scaling.unscale(X, Y, *scale)
+            X, K, worst, poles, rel = _certify(
+                what, verts, numeric, X, Y, vals, margin, level_to_norm(level), clock
+            )
+        except InfeasibleError:
+            raise
+        except LMIError as exc:
+            steps.append(f"{label}: not certified, {_reason(exc)}")
+            raise
+        steps.append(
+            f"{label}: certified (solver status {prog.prob.status!r}, "
+            f"relative margin {rel:.2g})"
+        )
+        used["scale"], used["relative"] = scale, rel
+        return prog, X, Y, K, level, vals, dt, worst, poles
+
+    def named(label, scale):
+        if scale is None:
+            return label + (", unscaled" if up_front else "")
+        return (
+            label
+            + (", balanced" if scale is first_scale else ", rescaled")
+            + (f" ({_scaling.describe(*scale)})")
+        )
+
+    def ladder(cap: float | None, first: str):
+        rungs = [(first, solver_options, scales[0])]
+        if len(scales) > 1:
+            rungs.append(("the same", solver_options, scales[1]))
+        if solver in _TIGHT and tight != dict(solver_options):
+            rungs += [("tighter solver tolerances", tight, s) for s in scales]
+        values: list[float] = []
+        last: LMIError | None = None
+        for label, options, scale in rungs:
+            try:
+                return attempt(cap, options, named(label, scale), scale)
+            except InfeasibleError:
+                raise
+            except LMIError as exc:
+                last = exc
+                if exc.value is not None and np.isfinite(exc.value) and exc.value > 0:
+                    values.append(float(exc.value))
+        if cap is None and values:
+            best = values[-1]
+            for delta in _BOUND_STEPS:
+                level = norm_to_level((1.0 + delta) * best)
+                for scale in scales:
+                    try:
+                        return attempt(
+                            level,
+                            tight,
+                            named(
+                                f"bound fixed {delta:g} above the solver's value", scale
+                            ),
+                            scale,
+                        )
+                    except InfeasibleError:
+                        continue
+                    except LMIError as exc:
+                        last = exc
+        assert last is not None
+        raise last
+
+    try:
+        _check_stabilizable(verts, what)
+        if backoff is not None:
+            prog_opt, _, _, _, level_opt, _, dt0, _, _ = ladder(None, "the optimum")
+            opt = level_to_norm(level_opt)
+            extra["optimum"] = opt
+            extra["solve_time_optimum"] = dt0
+            cap = norm_to_level((1.0 + backoff) * opt)
+        elif bound is not None:
+            cap = norm_to_level(bound)
+        else:
+            cap = None
+        label = "the optimum" if cap is None else "the requested bound"
+        try:
+            prog, X, Y, K, level, vals, dt, worst, poles = ladder(cap, label)
+        except InfeasibleError:
+            raise
+        except LMIError as exc:
+            if cap is None:
+                raise _no_design(what, None, exc, steps) from None
+            # Is the bound below what can be reached at all? Solve for the optimum.
+            try:
+                _, _, _, _, lv, _, _, _, _ = ladder(None, "the optimum, to compare")
+                reach: float | None = level_to_norm(lv)
+            except LMIError as exc2:
+                reach = exc2.value
+            asked = level_to_norm(cap)
+            if reach is not None and np.isfinite(reach) and asked < reach * (1 - 1e-6):
+                raise InfeasibleError(
+                    f"{what}: infeasible: the requested bound {asked:.6g} is below the "
+                    "optimum "
+                    f"{reach:.6g}, so no design meets it; ask for a bound of at least "
+                    f"{reach * 1.01:.4g} (or pass backoff=0.01 instead of bound=)",
+                    status="infeasible",
+                    value=reach,
+                ) from None
+            raise _no_design(what, asked, exc, steps) from None
+        extra["solve_time"] = dt
+        extra.update(vals)
+    except LMIError as exc:
+        exc.timings = clock.timings()
+        exc.steps = tuple(steps)
+        raise
+    if cap is not None:
+        extra["level_cap"] = level_to_norm(cap)
+    extra["steps"] = tuple(steps)
+    extra["relative_margin"] = used["relative"]
+    extra["scaling"] = _scaling.record(used["scale"], up_front)
+    return Synthesis(
+        K=K,
+        norm=level_to_norm(level),
+        X=X,
+        Y=np.asarray(Y),
+        kind=kind,
+        status=prog.prob.status,
+        solver=solver,
+        margin=margin,
+        worst_lmi_eig=worst,
+        closed_loop_poles=poles,
+        extra=extra,
+        timings=clock.timings(),
+    )
+
+
+def _no_design(
+    what: str, asked: float | None, exc: LMIError, steps: list[str]
+) -> LMIError:
+    """The error a reader gets when no step of the ladder certified a design."""
+    best = exc.value
+    goal = "the optimum" if asked is None else f"the bound {asked:.6g}"
+    reached = (
+        f"; the solver's best value was {best:.6g} (not certified)" if best else ""
+    )
+    err = type(exc)(
+        f"{what}: no certified design for {goal}{reached}: {_reason(exc)}. Tried: "
+        + "; ".join(steps)
+        + ". What to try: ask for a bound a little above the solver's value "
+        "(bound=, or backoff=0.01 for 1 % above the optimum), or weight the "
+        "performance outputs to similar magnitudes (the states and inputs are "
+        "balanced here already), or another solver (solver='SCS' with "
+        "solver_options={'eps': 1e-9}).",
+        status=exc.status,
+        value=exc.value,
+        worst_lmi_eig=exc.worst_lmi_eig,
+    )
+    return err
+
+
+def _sweep(
+    spec: _Spec,
+    parameter: cp.Parameter,
+    values: Sequence[float],
+    to_parameter: Callable[[float], float],
+    name: str,
+    *,
+    margin: float,
+    solver: str,
+    solver_options: Mapping[str, Any],
+) -> tuple[Synthesis, ...]:
+    """One problem built with ``parameter``; for each value: set it, re-solve, verify.
+
+    Point i's ``vals[name]`` is ``values[i]`` (the numeric check reads it). The
+    construction time is booked on the first point, whose compile time also
+    holds cvxpy's one-off parametrized canonicalisation; sum the timings for
+    the cost of the sweep.
+    """
+    kind, verts, dims, numeric, level_to_norm = (
+        spec.kind,
+        spec.verts,
+        spec.dims,
+        spec.numeric,
+        spec.level_to_norm,
+    )
+    what = _WHAT[kind]
+    clock = _Clock()
+    out = []
+    try:
+        _check_stabilizable(verts, what)
+        bal = _scaling.balance(verts)
+        scale = bal if _scaling.badly_scaled(*bal) else None
+        vs = verts if scale is None else _scaling.apply(verts, *scale)
+        prog = _program(dims, spec.build, vs, margin, None, clock)
+        if not prog.prob.is_dpp():  # pragma: no cover - guards the builders below
+            raise RuntimeError(f"{what}: the parametrized problem is not DPP")
+        for value in values:
+            parameter.value = to_parameter(value)
+            try:
+                X, Y, level, vals, dt = _run(
+                    prog,
+                    solver,
+                    solver_options,
+                    f"{what} at {name} = {value:g}",
+                    clock,
+                    level_to_norm,
+                )
+                vals[name] = value
+                if scale is not None:
+                    X, Y = _scaling.unscale(X, Y, *scale)
+                X, K, worst, poles, rel = _certify(
+                    f"{what} at {name} = {value:g}",
+                    verts,
+                    numeric,
+                    X,
+                    Y,
+                    vals,
+                    margin,
+                    level_to_norm(level),
+                    clock,
+                )
+            except InfeasibleError:
+                raise
+            except LMIError:
+                # this point alone through the single-synthesis ladder (a new problem,
+                # built with the parameter at this value)
+                res = _synthesize(
+                    spec,
+                    bound=None,
+                    backoff=None,
+                    margin=margin,
+                    solver=solver,
+                    solver_options=solver_options,
+                    known={name: value},
+                )
+                res.extra[name] = value
+                out.append(res)
+                clock = _Clock()
+                continue
+            out.append(
+                Synthesis(
+                    K=K,
+                    norm=level_to_norm(level),
+                    X=X,
+                    Y=np.asarray(Y),
+                    kind=kind,
+                    status=prog.prob.status,
+                    solver=solver,
+                    margin=margin,
+                    worst_lmi_eig=worst,
+                    closed_loop_poles=poles,
+                    extra={
+                        "vertices": len(verts),
+                        "solve_time": dt,
+                        **vals,
+                        "steps": (
+                            f"one parametrized problem at {name} = {value:g}: "
+                            "certified "
+                            f"(solver status {prog.prob.status!r}, relative margin "
+                            f"{rel:.2g})",
+                        ),
+                        "relative_margin": rel,
+                        "scaling": _scaling.record(scale, scale is not None),
+                    },
+                    timings=clock.timings(),
+                )
+            )
+            clock = _Clock()
+    except LMIError as exc:
+        exc.timings = clock.timings()
+        raise
+    return tuple(out)

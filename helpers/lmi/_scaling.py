@@ -1,0 +1,139 @@
+"""Diagonal balancing of a plant before its LMIs are built.
+
+With ``x = T_x x_hat`` and ``u = T_u u_hat`` (``T_x = diag(t_x)``,
+``T_u = diag(t_u)``) the plant becomes ``A_hat = T_x^{-1} A T_x``,
+``B1_hat = T_x^{-1} B1 T_u``, ``B2_hat = T_x^{-1} B2``, ``C_hat = C T_x``,
+``D_hat = D T_u`` for the input feed-throughs (``D11`` and ``D31`` do not
+change). Every closed-loop norm is unchanged, and so is every LMI of
+:mod:`helpers.lmi` after the congruence ``diag(T_x^{-1}, I)``: a solution
+``(X_hat, Y_hat)`` of the balanced problem gives ``X = T_x X_hat T_x``,
+``Y = T_u Y_hat T_x`` for the original one, with the same bound and the
+same scalars (gamma, Q, mu, zeta), and ``K = T_u K_hat T_x^{-1}``. The
+scalings are powers of two, so applying them and mapping back adds no
+rounding error. The certificate is always checked on the original plant.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+Vertex = dict[str, np.ndarray]
+
+ROW_STATE = ("A", "B1", "B2")  # rows multiplied by T_x^{-1}
+COL_STATE = ("A", "C1", "C2", "C3")  # columns multiplied by T_x
+COL_INPUT = ("B1", "D12", "D22", "D32")  # columns multiplied by T_u
+
+#: A plant is balanced before its first solve only when the balancing
+#: scalings span more than this factor (three decades, as a power of two).
+BADLY_SCALED = 2.0**10
+
+
+def _pow2(t: np.ndarray) -> np.ndarray:
+    return np.exp2(np.round(np.log2(t)))
+
+
+def apply(verts: list[Vertex], tx: np.ndarray, tu: np.ndarray) -> list[Vertex]:
+    """The balanced vertices (new dicts; the originals are not changed)."""
+    out = []
+    for v in verts:
+        w = dict(v)
+        for name, M in v.items():
+            if name in ROW_STATE:
+                M = M / tx[:, None]
+            if name in COL_STATE:
+                M = M * tx[None, :]
+            if name in COL_INPUT:
+                M = M * tu[None, :]
+            w[name] = M
+        out.append(w)
+    return out
+
+
+def unscale(
+    X: np.ndarray, Y: np.ndarray, tx: np.ndarray, tu: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """``X = T_x X_hat T_x``, ``Y = T_u Y_hat T_x``: the original LMIs' variables."""
+    return X * tx[:, None] * tx[None, :], Y * tu[:, None] * tx[None, :]
+
+
+def balance(verts: list[Vertex], sweeps: int = 6) -> tuple[np.ndarray, np.ndarray]:
+    """State and input scalings that balance the plant (powers of two).
+
+    Osborne's iteration on the states: ``t_x[i]`` equalises the norm of row
+    ``i`` of ``[A B1 B2]`` (without the diagonal of A) with that of column
+    ``i`` of ``[A; C]``, over all vertices. Each input is then scaled so that
+    its column of ``[B1; D]`` has the size of the balanced A (the RMS of its
+    entries, or 1 when A = 0).
+    """
+    n = verts[0]["A"].shape[0]
+    nu = verts[0]["B1"].shape[1]
+    tx, tu = np.ones(n), np.ones(nu)
+    for _ in range(sweeps):
+        bal = apply(verts, tx, tu)
+        row = np.zeros(n)
+        col = np.zeros(n)
+        for v in bal:
+            A0 = v["A"] - np.diag(np.diag(v["A"]))
+            for name in ROW_STATE:
+                row += np.sum((A0 if name == "A" else v[name]) ** 2, axis=1)
+            for name in COL_STATE:
+                if name in v:
+                    col += np.sum((A0 if name == "A" else v[name]) ** 2, axis=0)
+        good = (row > 0) & (col > 0)
+        step = np.ones(n)
+        step[good] = (row[good] / col[good]) ** 0.25
+        tx = tx * step
+        bal = apply(verts, tx, tu)
+        size = np.sqrt(np.mean([np.mean(v["A"] ** 2) for v in bal]))
+        if not size > 0:
+            size = 1.0
+        ucol = np.zeros(nu)
+        for v in bal:
+            for name in COL_INPUT:
+                if name in v:
+                    ucol += np.sum(v[name] ** 2, axis=0)
+        ucol = np.sqrt(ucol / len(bal))
+        ok = ucol > 0
+        tu[ok] = tu[ok] * size / ucol[ok]
+        if np.all(np.abs(np.log2(step)) < 0.25):
+            break
+    return _pow2(tx), _pow2(tu)
+
+
+def spread(t: np.ndarray) -> float:
+    """``max(t) / min(t)``: how many times the largest scaling exceeds the least."""
+    return float(np.max(t) / np.min(t))
+
+
+def badly_scaled(tx: np.ndarray, tu: np.ndarray) -> bool:
+    """The cheap up-front test: do the balancing scalings span > ``BADLY_SCALED``?
+
+    Equivalently, the row and column norms of the plant's data are more than
+    three decades apart in some state or input. The book's own plants are not
+    (``tests/test_lmi.py`` checks it), so they take the unscaled path.
+    """
+    return spread(tx) > BADLY_SCALED or spread(tu) > BADLY_SCALED
+
+
+def trivial(tx: np.ndarray, tu: np.ndarray) -> bool:
+    """Every scaling is 1: balancing would solve the same problem again."""
+    return bool(np.all(tx == 1.0) and np.all(tu == 1.0))
+
+
+def describe(tx: np.ndarray, tu: np.ndarray) -> str:
+    """The scalings in a few words, for the ladder's steps."""
+
+    def span(t: np.ndarray) -> str:
+        lo, hi = (int(np.log2(v)) for v in (t.min(), t.max()))
+        return f"2^{lo}" if lo == hi else f"2^{lo} to 2^{hi}"
+
+    return f"states x {span(tx)}, inputs x {span(tu)}"
+
+
+def record(scale: tuple[np.ndarray, np.ndarray] | None, up_front: bool) -> dict:
+    """What ``Synthesis.extra["scaling"]`` holds: the scalings of the certified
+    solve (None when it was unscaled), and whether the plant was balanced
+    before its first solve (the up-front test)."""
+    if scale is None:
+        return {"state": None, "input": None, "up_front": up_front}
+    return {"state": scale[0].copy(), "input": scale[1].copy(), "up_front": up_front}

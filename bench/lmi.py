@@ -241,8 +241,40 @@ def _fit(ns: list[int], ts: list[float]) -> float | None:
     return fit_exponent(ns, ts) if len(ns) >= 2 else None
 
 
+PROPERTY_PLANTS = 200  # issue 16: at least 200 random plants per synthesis
+
+
+def property_sweep(count: int) -> tuple[list[SummaryRow], list[str]]:
+    """Issue 16's property sweep: every synthesis of tests/test_lmi_property.py on
+    ``count`` random plants in random units, with the code before issue 16
+    (bench/_lmi_before.py, commit b3b537c) and today's; success rate per synthesis
+    and every failure with its reason."""
+    import test_lmi_property as prop
+
+    from bench import _lmi_before
+
+    plants = prop.cases(count)
+    rows, lines = [], [f"\n## Property sweep (issue 16): {count} random plants\n"]
+    for kind in prop.KINDS:
+        rate = {}
+        for label, mod in (("before", _lmi_before), ("after", lmi)):
+            out = [prop.run_one(mod, kind, c) for c in plants]
+            ok = sum(o.ok for o in out)
+            rate[label] = ok / len(out)
+            lines += [f"- {kind}, {label}: {o.case.label}: {o.why[:240]}" for o in out
+                      if not o.ok]
+            wrong = sum("WRONG" in o.why for o in out)
+            lines.append(f"- **{kind}, {label}: {ok}/{len(out)} certified; "
+                         f"{wrong} wrong certificates**")
+        rows.append(SummaryRow("LMI", f"{kind}: certified on {count} plants in random "
+                               "units (vs before issue 16)", f"{rate['after']:.1%}",
+                               f"{rate['before']:.1%}", "", "≥ 99.5 %",
+                               bool(rate["after"] >= 0.995)))
+    return rows, ["\n".join(lines)]
+
+
 def run(quick: bool = False, cap: float | None = None,
-        repeats: int | None = None) -> tuple[list[SummaryRow], list[str]]:
+        repeats: int | None = None, plants: int = PROPERTY_PLANTS) -> tuple[list[SummaryRow], list[str]]:
     """Measure; return the rows of ``make bench``'s table and the detail tables (Markdown)."""
     repeats = repeats or (1 if quick else 3)
     cap = cap or (3.0 if quick else 6.0)
@@ -381,6 +413,10 @@ def run(quick: bool = False, cap: float | None = None,
         summary.append(SummaryRow("LMI", f"{name}: one parametrized problem vs rebuilt at each point",
                                   f"{t['parametrized'].total:.2f} s", f"{t['rebuilt'].total:.2f} s",
                                   f"{t['rebuilt'].total / t['parametrized'].total:.2f}×"))
+    if plants:
+        prop_rows, prop_detail = property_sweep(plants)
+        summary += prop_rows
+        out += prop_detail
     say(f"The LMI benchmark took {time.perf_counter() - t_start:.0f} s.")
     return summary, ["\n".join(out)]
 
@@ -390,8 +426,12 @@ def main(argv: list[str]) -> int:
     ap.add_argument("--quick", action="store_true", help="1 repeat, n up to 16, time limit 3 s")
     ap.add_argument("--cap", type=float, default=None, help="time limit per solve, s (default 6, quick 3)")
     ap.add_argument("--repeats", type=int, default=None, help="repeats per synthesis (default 3, quick 1)")
+    ap.add_argument("--plants", type=int, default=None,
+                    help="plants of the property sweep (default 200, quick 20; 0: none)")
     args = ap.parse_args(argv)
-    rows, detail = run(args.quick, args.cap, args.repeats)
+    rows, detail = run(args.quick, args.cap, args.repeats,
+                       args.plants if args.plants is not None else 20 if args.quick
+                       else PROPERTY_PLANTS)
     print(markdown([r.cells() for r in rows], HEADER))
     for d in detail:
         print("\n" + d)

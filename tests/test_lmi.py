@@ -86,17 +86,27 @@ def test_design_at_a_chosen_bound():
     res = hinf_state_feedback(p.A, p.B1, p.B2, p.C, _d11(p), p.D, bound=1.5 * opt)
     assert res.norm <= 1.5 * opt * (1 + 1e-7)
     Acl = p.A + p.B1 @ res.K
-    assert not hamiltonian_has_axis_eig(Acl, p.B2, p.C + p.D @ res.K, _d11(p), 1.5 * opt * (1 + 1e-6))
+    assert not hamiltonian_has_axis_eig(
+        Acl, p.B2, p.C + p.D @ res.K, _d11(p), 1.5 * opt * (1 + 1e-6)
+    )
     with pytest.raises(InfeasibleError, match="infeasible") as info:
         hinf_state_feedback(p.A, p.B1, p.B2, p.C, _d11(p), p.D, bound=0.9 * opt)
     # in the reader's terms: the bound asked for, and the optimum it is below
     msg = str(info.value)
-    if "below the optimum" in msg:  # (a solver that reports infeasibility itself says so)
-        asked, reach = map(float, re.findall(r"bound ([0-9.]+) is below the optimum ([0-9.]+)", msg)[0])
-        assert asked == pytest.approx(0.9 * opt, rel=1e-5) and reach == pytest.approx(opt, rel=1e-4)
+    if (
+        "below the optimum" in msg
+    ):  # (a solver that reports infeasibility itself says so)
+        asked, reach = map(
+            float, re.findall(r"bound ([0-9.]+) is below the optimum ([0-9.]+)", msg)[0]
+        )
+        assert asked == pytest.approx(0.9 * opt, rel=1e-5) and reach == pytest.approx(
+            opt, rel=1e-4
+        )
     h2opt, _ = h2_optimum(p)
     r2 = h2_state_feedback(p.A, p.B1, p.B2, p.C, p.D, bound=1.2 * h2opt)
-    assert h2_norm(p.A + p.B1 @ r2.K, p.B2, p.C + p.D @ r2.K) <= 1.2 * h2opt * (1 + 1e-7)
+    assert h2_norm(p.A + p.B1 @ r2.K, p.B2, p.C + p.D @ r2.K) <= 1.2 * h2opt * (
+        1 + 1e-7
+    )
 
 
 def _impulse_l1(Acl, B, C, T=40.0, N=40001):
@@ -147,11 +157,15 @@ def test_polytopic_design_stabilizes_and_bounds_every_vertex_and_the_segment():
     D11 = np.zeros((2, 1))
     rob = hinf_state_feedback(A, B, B, C, D11, D, backoff=0.02)
     assert len(rob.closed_loop_poles) == 2
-    for m in np.linspace(0.7, 1.0, 7):  # vertices and inside: the polytope is exact in 1/m
+    for m in np.linspace(
+        0.7, 1.0, 7
+    ):  # vertices and inside: the polytope is exact in 1/m
         Bm = np.array([[0.0], [1.0 / m]])
         Acl = A + Bm @ rob.K
         assert _hurwitz(Acl)
-        assert not hamiltonian_has_axis_eig(Acl, Bm, C + D @ rob.K, D11, rob.norm * (1 + 1e-6))
+        assert not hamiltonian_has_axis_eig(
+            Acl, Bm, C + D @ rob.K, D11, rob.norm * (1 + 1e-6)
+        )
     # the price of robustness: the common bound is at least each vertex's own optimum
     for Bv in B:
         nominal = hinf_state_feedback(A, Bv, Bv, C, D11, D)
@@ -189,7 +203,11 @@ def test_lyapunov_certificate(rng):
 
 
 def test_lyapunov_no_certificate_for_axis_or_unstable_eigenvalues():
-    for A in (np.array([[0.0, 1.0], [0.0, 0.0]]), np.diag([-1.0, 0.2]), np.array([[0.0, 1.0], [-1.0, 0.0]])):
+    for A in (
+        np.array([[0.0, 1.0], [0.0, 0.0]]),
+        np.diag([-1.0, 0.2]),
+        np.array([[0.0, 1.0], [-1.0, 0.0]]),
+    ):
         cert = lyapunov_stability(A)
         assert not cert.stable and cert.P is None
         assert "no P exists" in cert.reason
@@ -225,14 +243,23 @@ GOOD = dict(A=P0.A, B1=P0.B1, B2=P0.B2, C1=P0.C, D11=np.zeros((5, 1)), D12=P0.D)
 BAD = {
     "A not square": (dict(A=np.ones((3, 2))), r"A must be square; got \(3, 2\)"),
     "A 1-D": (dict(A=np.ones(3)), r"A must be a 2-D matrix"),
-    "B1 rows": (dict(B1=np.ones((4, 2))), r"B1 must have shape \(3, nu\) \(n = 3 from A\); got \(4, 2\)"),
+    "B1 rows": (
+        dict(B1=np.ones((4, 2))),
+        r"B1 must have shape \(3, nu\) \(n = 3 from A\); got \(4, 2\)",
+    ),
     "C1 columns": (dict(C1=np.ones((5, 4))), r"C1 must have shape .*got \(5, 4\)"),
     "D12 cols": (dict(D12=np.ones((5, 3))), r"D12 must have shape \(5, 2\)"),
     "D11 rows": (dict(D11=np.ones((4, 1))), r"D11 must have shape"),
     "NaN in A": (dict(A=np.where(np.eye(3) > 0, np.nan, 0.0)), r"A must be finite"),
     "inf in B2": (dict(B2=np.array([[np.inf], [0.0], [0.0]])), r"B2 must be finite"),
-    "NaN in a vertex": (dict(B1=[P0.B1, np.full((3, 2), np.nan)]), r"B1\[1\] must be finite"),
-    "vertex lengths": (dict(A=[P0.A, P0.A], B1=[P0.B1, P0.B1, P0.B1]), r"vertex lists must have one length; B1 has 3"),
+    "NaN in a vertex": (
+        dict(B1=[P0.B1, np.full((3, 2), np.nan)]),
+        r"B1\[1\] must be finite",
+    ),
+    "vertex lengths": (
+        dict(A=[P0.A, P0.A], B1=[P0.B1, P0.B1, P0.B1]),
+        r"vertex lists must have one length; B1 has 3",
+    ),
     "vertex shape": (dict(A=[P0.A, np.eye(2)]), r"A\[1\] must have shape \(3, 3\)"),
     "empty list": (dict(B1=[]), r"B1 is an empty vertex list"),
     "strings": (dict(A="abc"), r"A must be a numeric array"),
@@ -291,20 +318,32 @@ def test_region_membership_by_geometry():
     z = np.array([-1 + 0.5j, -1 + 2j, -0.3, -5.0, -25.0, 0.1 + 0j])
     assert region_contains(region_decay(0.5), z).tolist() == list(z.real < -0.5)
     assert region_contains(region_disk(20.0), z).tolist() == list(np.abs(z) < 20)
-    assert region_contains(region_disk(2.0, q=3.0), z).tolist() == list(np.abs(z + 3) < 2)
-    assert region_contains(region_cone(np.pi / 4), z).tolist() == list(np.abs(z.imag) < -z.real)
+    assert region_contains(region_disk(2.0, q=3.0), z).tolist() == list(
+        np.abs(z + 3) < 2
+    )
+    assert region_contains(region_cone(np.pi / 4), z).tolist() == list(
+        np.abs(z.imag) < -z.real
+    )
 
 
 def test_hinf_with_regions_places_every_pole_and_pays_for_it():
     p = PLANTS[1]
     free = hinf_state_feedback(p.A, p.B1, p.B2, p.C, _d11(p), p.D)
     regions = [region_decay(0.5), region_disk(20.0), region_cone(np.pi / 4)]
-    res = hinf_region_state_feedback(p.A, p.B1, p.B2, p.C, _d11(p), p.D, regions=regions)
+    res = hinf_region_state_feedback(
+        p.A, p.B1, p.B2, p.C, _d11(p), p.D, regions=regions
+    )
     lam = np.linalg.eigvals(p.A + p.B1 @ res.K)
-    assert np.all(lam.real < -0.5) and np.all(np.abs(lam) < 20) and np.all(np.abs(lam.imag) < -lam.real)
+    assert (
+        np.all(lam.real < -0.5)
+        and np.all(np.abs(lam) < 20)
+        and np.all(np.abs(lam.imag) < -lam.real)
+    )
     assert res.norm >= free.norm * (1 - 1e-6)
     Acl = p.A + p.B1 @ res.K
-    assert not hamiltonian_has_axis_eig(Acl, p.B2, p.C + p.D @ res.K, _d11(p), res.norm * (1 + 1e-6))
+    assert not hamiltonian_has_axis_eig(
+        Acl, p.B2, p.C + p.D @ res.K, _d11(p), res.norm * (1 + 1e-6)
+    )
     with pytest.raises(ValueError, match="at least one region"):
         hinf_region_state_feedback(p.A, p.B1, p.B2, p.C, _d11(p), p.D, regions=[])
     with pytest.raises(ValueError, match=r"theta must be in \(0, pi/2\)"):
@@ -316,18 +355,26 @@ def test_mixed_design_meets_both_bounds_independently():
     h2opt, _ = h2_optimum(p)
     hopt = hinf_optimum(p)
     cap = 1.1 * h2opt
-    eps = mixed_hinf_h2_state_feedback(p.A, p.B1, p.B2, p.C, _d11(p), p.D, p.C, p.D, h2_bound=cap)
-    sc = mixed_hinf_h2_state_feedback(p.A, p.B1, p.B2, p.C, _d11(p), p.D, p.C, p.D, weights=(5, 3))
+    eps = mixed_hinf_h2_state_feedback(
+        p.A, p.B1, p.B2, p.C, _d11(p), p.D, p.C, p.D, h2_bound=cap
+    )
+    sc = mixed_hinf_h2_state_feedback(
+        p.A, p.B1, p.B2, p.C, _d11(p), p.D, p.C, p.D, weights=(5, 3)
+    )
     for res in (eps, sc):
         Acl = p.A + p.B1 @ res.K
-        assert not hamiltonian_has_axis_eig(Acl, p.B2, p.C + p.D @ res.K, _d11(p), res.norm * (1 + 1e-6))
+        assert not hamiltonian_has_axis_eig(
+            Acl, p.B2, p.C + p.D @ res.K, _d11(p), res.norm * (1 + 1e-6)
+        )
         assert h2_norm(Acl, p.B2, p.C + p.D @ res.K) <= res.extra["h2"] * (1 + 1e-9)
         assert res.norm >= hopt * (1 - 1e-6) and res.extra["h2"] >= h2opt * (1 - 1e-6)
     assert eps.extra["h2"] <= cap * (1 + 1e-7)
     with pytest.raises(ValueError, match="exactly one of"):
         mixed_hinf_h2_state_feedback(p.A, p.B1, p.B2, p.C, _d11(p), p.D, p.C, p.D)
     with pytest.raises(ValueError, match="weights must be a pair"):
-        mixed_hinf_h2_state_feedback(p.A, p.B1, p.B2, p.C, _d11(p), p.D, p.C, p.D, weights=(1, -1))
+        mixed_hinf_h2_state_feedback(
+            p.A, p.B1, p.B2, p.C, _d11(p), p.D, p.C, p.D, weights=(1, -1)
+        )
 
 
 # --------------------------------------------------------------------------- timings, solver options, sweeps
@@ -346,11 +393,15 @@ from helpers.lmi import (  # noqa: E402
 def test_timings_split_the_total_into_stages():
     p = PLANTS[1]
     one = hinf_state_feedback(p.A, p.B1, p.B2, p.C, _d11(p), p.D)
-    two = hinf_state_feedback(p.A, p.B1, p.B2, p.C, _d11(p), p.D, backoff=0.05)  # two solves
+    two = hinf_state_feedback(
+        p.A, p.B1, p.B2, p.C, _d11(p), p.D, backoff=0.05
+    )  # two solves
     for t in (one.timings, two.timings):
         stages = (t.construction, t.compile, t.solve, t.verify)
         assert all(s > 0 for s in stages)
-        assert sum(stages) <= t.total + 1e-3  # every stage is timed inside the total (cvxpy uses time.time)
+        assert (
+            sum(stages) <= t.total + 1e-3
+        )  # every stage is timed inside the total (cvxpy uses time.time)
         assert t.other == pytest.approx(t.total - sum(stages))
     s = one.timings + two.timings
     assert s.total == pytest.approx(one.timings.total + two.timings.total)
@@ -363,15 +414,27 @@ def test_solver_options_reach_the_solver():
     p = PLANTS[1]
     # Clarabel stopped after two iterations: cvxpy status 'user_limit', reported with the time spent
     with pytest.raises(LMIError, match="user_limit") as info:
-        hinf_state_feedback(p.A, p.B1, p.B2, p.C, _d11(p), p.D, solver_options={"max_iter": 2})
+        hinf_state_feedback(
+            p.A, p.B1, p.B2, p.C, _d11(p), p.D, solver_options={"max_iter": 2}
+        )
     assert info.value.status == cp.USER_LIMIT
     assert info.value.timings is not None and info.value.timings.total > 0
-    assert np.isfinite(info.value.value) and info.value.value > 0  # the unverified level of the last iterate
+    assert (
+        np.isfinite(info.value.value) and info.value.value > 0
+    )  # the unverified level of the last iterate
     # SCS with a loose tolerance: "optimal" only to 1e-2, so the strict check (margin 1e-7) must refuse the
     # point; the exception keeps the unverified value and the failing eigenvalue for diagnosis
     opt, _ = h2_optimum(p)
     with pytest.raises(VerificationError, match="fails the independent check") as info:
-        h2_state_feedback(p.A, p.B1, p.B2, p.C, p.D, solver="SCS", solver_options={"eps_abs": 1e-2, "eps_rel": 1e-2})
+        h2_state_feedback(
+            p.A,
+            p.B1,
+            p.B2,
+            p.C,
+            p.D,
+            solver="SCS",
+            solver_options={"eps_abs": 1e-2, "eps_rel": 1e-2},
+        )
     assert info.value.worst_lmi_eig >= 0 and info.value.status == cp.OPTIMAL
     assert info.value.value == pytest.approx(opt, rel=5e-2)
     assert info.value.timings.solve > 0
@@ -405,8 +468,12 @@ def test_l1_lambda_sweep_equals_rebuilt_problems(p):
         assert s.norm == pytest.approx(ref.norm, rel=1e-6)
         assert s.extra["mu"] == pytest.approx(ref.extra["mu"], rel=1e-5)
         assert s.worst_lmi_eig < 0 and _hurwitz(p.A + p.B1 @ s.K)
-    assert len({round(s.norm, 6) for s in sweep}) == 3  # the bound does depend on lambda
-    if p.B2.shape[1] == 1:  # the bound holds for the sweep's own gain (worst-case input, as above)
+    assert (
+        len({round(s.norm, 6) for s in sweep}) == 3
+    )  # the bound does depend on lambda
+    if (
+        p.B2.shape[1] == 1
+    ):  # the bound holds for the sweep's own gain (worst-case input, as above)
         Acl, Ccl = p.A + p.B1 @ sweep[2].K, p.C + p.D @ sweep[2].K
         assert _impulse_l1(Acl, p.B2, Ccl).max() <= sweep[2].norm
 
@@ -417,24 +484,36 @@ def test_mixed_sweep_equals_rebuilt_problems_and_traces_a_front():
     caps = [1.5 * h2opt, 1.05 * h2opt, 1.2 * h2opt]
     sweep = mixed_hinf_h2_sweep(p.A, p.B1, p.B2, p.C, _d11(p), p.D, p.C, p.D, caps)
     for cap, s in zip(caps, sweep):
-        ref = mixed_hinf_h2_state_feedback(p.A, p.B1, p.B2, p.C, _d11(p), p.D, p.C, p.D, h2_bound=cap)
+        ref = mixed_hinf_h2_state_feedback(
+            p.A, p.B1, p.B2, p.C, _d11(p), p.D, p.C, p.D, h2_bound=cap
+        )
         assert s.norm == pytest.approx(ref.norm, rel=1e-6)
         assert s.extra["h2"] == pytest.approx(ref.extra["h2"], rel=1e-6)
         assert s.extra["h2_bound"] == cap and s.extra["h2"] <= cap * (1 + 1e-7)
         Acl = p.A + p.B1 @ s.K
         assert h2_norm(Acl, p.B2, p.C + p.D @ s.K) <= s.extra["h2"] * (1 + 1e-9)
-        assert not hamiltonian_has_axis_eig(Acl, p.B2, p.C + p.D @ s.K, _d11(p), s.norm * (1 + 1e-6))
+        assert not hamiltonian_has_axis_eig(
+            Acl, p.B2, p.C + p.D @ s.K, _d11(p), s.norm * (1 + 1e-6)
+        )
     by_cap = sorted(zip(caps, (s.norm for s in sweep)))
-    assert by_cap[0][1] > by_cap[1][1] > by_cap[2][1]  # a looser H2 cap buys a smaller gamma
+    assert (
+        by_cap[0][1] > by_cap[1][1] > by_cap[2][1]
+    )  # a looser H2 cap buys a smaller gamma
     with pytest.raises(InfeasibleError, match=r"h2_bound = "):
-        mixed_hinf_h2_sweep(p.A, p.B1, p.B2, p.C, _d11(p), p.D, p.C, p.D, [1.2 * h2opt, 0.9 * h2opt])
+        mixed_hinf_h2_sweep(
+            p.A, p.B1, p.B2, p.C, _d11(p), p.D, p.C, p.D, [1.2 * h2opt, 0.9 * h2opt]
+        )
 
 
 def test_sweeps_canonicalise_once(monkeypatch):
     # cvxpy's reduction chain (the compilation) runs once for a parametrized sweep, once per point when rebuilt
     calls = []
     apply = SolvingChain.apply
-    monkeypatch.setattr(SolvingChain, "apply", lambda self, *a, **k: calls.append(1) or apply(self, *a, **k))
+    monkeypatch.setattr(
+        SolvingChain,
+        "apply",
+        lambda self, *a, **k: calls.append(1) or apply(self, *a, **k),
+    )
     p = PLANTS[1]
     l1_lambda_sweep(p.A, p.B1, p.B2, p.C, _d11(p), p.D, [0.5, 1.0, 2.0, 4.0])
     assert len(calls) == 1
@@ -465,7 +544,10 @@ def test_l1_lambda_sweep_rejects_bad_lambdas(values, msg):
 
 def test_mixed_sweep_rejects_bad_bounds():
     p = PLANTS[1]
-    for bad, msg in (([], r"h2_bounds must be a non-empty"), ([2.0, 0.0], r"h2_bounds\[1\] must be a positive")):
+    for bad, msg in (
+        ([], r"h2_bounds must be a non-empty"),
+        ([2.0, 0.0], r"h2_bounds\[1\] must be a positive"),
+    ):
         with pytest.raises(ValueError, match=msg):
             mixed_hinf_h2_sweep(p.A, p.B1, p.B2, p.C, _d11(p), p.D, p.C, p.D, bad)
 
@@ -473,11 +555,100 @@ def test_mixed_sweep_rejects_bad_bounds():
 def test_ladder_records_its_steps_and_is_idle_when_the_first_solve_passes():
     p = PLANTS[1]
     res = hinf_state_feedback(p.A, p.B1, p.B2, p.C, _d11(p), p.D, backoff=0.05)
-    assert len(res.extra["steps"]) == 2 and all("certified" in s for s in res.extra["steps"])
+    assert len(res.extra["steps"]) == 2 and all(
+        "certified" in s for s in res.extra["steps"]
+    )
     # a solver stopped early at every rung: the error lists every step tried
     with pytest.raises(LMIError) as info:
-        hinf_state_feedback(p.A, p.B1, p.B2, p.C, _d11(p), p.D, solver_options={"max_iter": 3})
+        hinf_state_feedback(
+            p.A, p.B1, p.B2, p.C, _d11(p), p.D, solver_options={"max_iter": 3}
+        )
     steps = info.value.steps
     assert steps[0].startswith("the optimum: not certified")
     assert any("tighter solver tolerances" in s for s in steps)
     assert "What to try" in str(info.value)
+
+
+# ---------------------------------------------------------------------------
+# issue 16: the package layout, the up-front scaling test, the ladder's record
+# ---------------------------------------------------------------------------
+
+
+def test_public_names_agree_with_the_lazy_list():
+    import helpers.lmi as lmi
+    from helpers._lmi_names import LMI_NAMES
+
+    assert list(lmi.__all__) == list(LMI_NAMES)
+    for name in LMI_NAMES:
+        assert getattr(lmi, name) is not None
+
+
+def _book_plants():
+    """The plants of chapters 14-17 (the quadcopter at hover, each channel), as
+    vertex lists; chapters 18-19 pass helpers.scheduling's scaled polytope."""
+    from helpers.quadcopter import QuadParams, linearize_hover, performance_channels
+
+    p = QuadParams()
+    A, B1, B2 = linearize_hover(p)
+    out = []
+    for tol in (0.1, 0.05):  # chapter 14 and its exercise 1
+        ch = performance_channels(p, position_tol=tol)
+        for C, D in ((ch.C1, ch.D12), (ch.C2, ch.D22), (ch.C3, ch.D32)):
+            out.append([dict(A=A, B1=B1, B2=B2, C1=C, D12=D)])
+    return out
+
+
+def test_the_books_plants_take_the_unscaled_path():
+    # the first solve of every chapter's design is the one before issue 16: the
+    # up-front balancing runs only for badly scaled data, which these are not
+    from helpers.lmi import _scaling
+    from helpers.quadcopter import QuadParams, linearize_hover, performance_channels
+
+    plants = _book_plants()
+    for verts in plants + [
+        [dict(A=p.A, B1=p.B1, B2=p.B2, C1=p.C, D12=p.D)] for p in PLANTS
+    ]:
+        tx, tu = _scaling.balance(verts)
+        assert not _scaling.badly_scaled(tx, tu), (tx, tu)
+    p = QuadParams()
+    A, B1, B2 = linearize_hover(p)
+    ch = performance_channels(p)
+    res = hinf_state_feedback(A, B1, B2, ch.C1, ch.D11, ch.D12)
+    assert res.extra["scaling"] == {"state": None, "input": None, "up_front": False}
+    assert res.extra["steps"] == (
+        "the optimum: certified (solver status 'optimal', relative margin "
+        f"{res.extra['relative_margin']:.2g})",
+    )
+
+
+def test_a_badly_scaled_plant_is_balanced_first_and_certified_on_the_original():
+    p = PLANTS[1]
+    n, nu = p.B1.shape
+    tx = 10.0 ** np.linspace(-3, 3, n)  # states in units six decades apart
+    tu = 10.0 ** np.linspace(2, -2, nu)
+    Ti = np.diag(1 / tx)
+    A, B1, B2 = Ti @ p.A @ np.diag(tx), Ti @ p.B1 @ np.diag(tu), Ti @ p.B2
+    C, D = p.C @ np.diag(tx), p.D @ np.diag(tu)
+    ref = h2_state_feedback(p.A, p.B1, p.B2, p.C, p.D)
+    res = h2_state_feedback(A, B1, B2, C, D)
+    assert res.extra["scaling"]["up_front"]
+    assert "balanced" in res.extra["steps"][0]
+    assert res.norm == pytest.approx(ref.norm, rel=1e-4)
+    # the certificate holds for the plant as given: H2 norm from the Lyapunov equation
+    assert _hurwitz(A + B1 @ res.K)
+    assert h2_norm(A + B1 @ res.K, B2, C + D @ res.K) <= res.norm * (1 + 1e-9)
+    assert res.norm == pytest.approx(h2_optimum(p)[0], rel=1e-4)
+
+
+def test_the_check_is_relative_but_never_accepts_an_indefinite_block():
+    from helpers.lmi._blocks import _check_blocks
+
+    big = np.diag([1e8, 1e-8])  # definite: a unit diagonal after the congruence
+    worst, rel, ok = _check_blocks([(big, +1)])
+    assert ok and worst == pytest.approx(-1e-8) and rel == pytest.approx(1.0)
+    near = np.array([[1.0, 1.0], [1.0, 1.0 + 1e-15]])  # definite only within rounding
+    assert not _check_blocks([(near, +1)])[2]
+    bad = np.diag([1.0, -1e-30])  # one eigenvalue of the wrong sign, however small
+    worst, rel, ok = _check_blocks([(bad, +1)])
+    assert not ok and worst > 0
+    assert not _check_blocks([(-big, +1)])[2] and _check_blocks([(-big, -1)])[2]

@@ -89,35 +89,40 @@ def _region_block(L: np.ndarray, M: np.ndarray, X, N, bmat):
     )
 
 
-#: The rounding allowance of the independent check, in units of ``k eps |M|_F``
-#: for a ``k x k`` block: rebuilding a block in numpy and computing its
-#: eigenvalues perturbs them by a few ``k eps |M|`` (backward stability of the
-#: symmetric eigensolver), so a smaller margin proves nothing.
+#: The rounding allowance of the independent check, in units of ``k eps`` for a
+#: ``k x k`` block scaled to a unit diagonal: rebuilding a block in numpy and
+#: computing its eigenvalues perturbs them by a few ``k eps`` relative to the
+#: entries (backward stability of the symmetric eigensolver), so a smaller
+#: margin proves nothing.
 ROUNDING = 64.0
 
 
 def _check_blocks(blocks) -> tuple[float, float, bool]:
     """The definiteness of every block, absolute and relative to its own data.
 
-    Returns ``(worst, relative, ok)``: ``worst`` is the largest eigenvalue of
+    Returns ``(worst, relative, ok)``. ``worst`` is the largest eigenvalue of
     the sign-normalised blocks (``-M`` for ``M > 0``, ``M`` for ``M < 0``), so
-    ``worst < 0`` means every rebuilt matrix is definite with the right sign;
-    ``relative`` is the smallest ``-lambda_max / |M|_F`` over the blocks, the
-    margin each block achieves measured against the size of its data; ``ok``
-    requires, for every block, ``lambda_max < -ROUNDING k eps |M|_F``: definite,
-    and by more than the rounding errors of the check itself. ``ok`` implies
-    ``worst < 0``; it never accepts a block that is not definite.
+    ``worst < 0`` means every rebuilt matrix is definite with the right sign.
+    ``relative`` is the margin each block achieves measured against its own
+    data: the smallest eigenvalue of ``D S D`` with ``S`` the sign-normalised
+    block (``-M`` or ``M``, to be positive definite) and ``D = diag(S)^{-1/2}``,
+    a congruence, which changes no sign of an eigenvalue but makes the
+    diagonal 1 whatever the units. ``ok`` requires, for every block, a positive
+    diagonal, ``worst < 0`` and ``relative > ROUNDING k eps``: definite, and by
+    more than the rounding errors of the check itself. It never accepts a
+    block that is not definite.
     """
     worst, relative, ok = -np.inf, np.inf, True
     for M, sign in blocks:
-        S = _sym(np.asarray(M, float))
+        S = _sym(np.asarray(M, float)) * (-1.0 if sign < 0 else 1.0)  # want S > 0
         ev = np.linalg.eigvalsh(S)
-        top = float(ev.max()) if sign < 0 else float(-ev.min())
-        size = float(np.linalg.norm(S))
-        worst = max(worst, top)
-        if not size > 0:
-            ok, relative = False, -np.inf
+        worst = max(worst, float(-ev.min()))
+        d = np.diag(S)
+        if not np.all(d > 0):
+            ok, relative = False, min(relative, float(ev.min()))
             continue
-        relative = min(relative, -top / size)
-        ok = ok and top < -ROUNDING * S.shape[0] * np.finfo(float).eps * size
+        s = 1.0 / np.sqrt(d)
+        rel = float(np.linalg.eigvalsh(S * s[:, None] * s[None, :]).min())
+        relative = min(relative, rel)
+        ok = ok and rel > ROUNDING * S.shape[0] * np.finfo(float).eps
     return worst, relative, ok and worst < 0

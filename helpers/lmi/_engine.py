@@ -123,6 +123,7 @@ def _program(
     margin: float,
     level_cap: float | None,
     clock: _Clock,
+    widest: bool = False,
 ) -> _Program:
     """Build the problem: the method's LMIs, ``X >= margin I``, and the objective.
 
@@ -134,7 +135,14 @@ def _program(
     n, nu = dims["n"], dims["nu"]
     X = cp.Variable((n, n), symmetric=True)
     Y = cp.Variable((nu, n))
-    cons, level, aux = build(X, Y, verts)
+    if widest:  # the bound fixed; the margin s of every strict LMI maximised
+        s = cp.Variable()
+        cons, level, aux = build(X, Y, verts, s)
+        cons += [X >> s * np.eye(n), s <= 1.0, level <= level_cap]
+        prog = _Program(cp.Problem(cp.Maximize(s), cons), X, Y, level, aux)
+        clock.add("construction", time.perf_counter() - t0)
+        return prog
+    cons, level, aux = build(X, Y, verts, margin)
     cons.append(X >> margin * np.eye(n))
     if level_cap is None:
         objective = cp.Minimize(level)
@@ -231,7 +239,8 @@ def _certify(
             why = (
                 f"worst eigenvalue {worst:.3g} >= 0"
                 if not worst < 0
-                else f"definite by {-relative:.2g} of its data only, within rounding"
+                else f"definite by {relative:.2g} of its own diagonal only, "
+                "within rounding"
             )
             raise VerificationError(
                 f"{what}: the returned (X, Y) do not satisfy the LMIs strictly ({why}; "
@@ -339,9 +348,9 @@ def _synthesize(
         scales.append(None if up_front else bal)
     used: dict[str, Any] = {}
 
-    def attempt(cap, options, label, scale):
+    def attempt(cap, options, label, scale, widest=False):
         vs = verts if scale is None else _scaling.apply(verts, *scale)
-        prog = _program(dims, build, vs, margin, cap, clock)
+        prog = _program(dims, build, vs, margin, cap, clock, widest)
         try:
             X, Y, level, vals, dt = _run(
                 prog, solver, options, what, clock, level_to_norm
@@ -352,7 +361,9 @@ def _synthesize(
             X, K, worst, poles, rel = _certify(
                 what, verts, numeric, X, Y, vals, margin, level_to_norm(level), clock
             )
-        except InfeasibleError:
+        except InfeasibleError as exc:
+            if exc.status == cp.INFEASIBLE_INACCURATE:
+                steps.append(f"{label}: not certified, {_reason(exc)}")
             raise
         except LMIError as exc:
             steps.append(f"{label}: not certified, {_reason(exc)}")
@@ -384,8 +395,10 @@ def _synthesize(
         for label, options, scale in rungs:
             try:
                 return attempt(cap, options, named(label, scale), scale)
-            except InfeasibleError:
-                raise
+            except InfeasibleError as exc:
+                if exc.status != cp.INFEASIBLE_INACCURATE:
+                    raise
+                last = exc  # an inaccurate verdict: the next rung may solve it
             except LMIError as exc:
                 last = exc
                 if exc.value is not None and np.isfinite(exc.value) and exc.value > 0:
@@ -394,15 +407,21 @@ def _synthesize(
             best = values[-1]
             for delta in _BOUND_STEPS:
                 level = norm_to_level((1.0 + delta) * best)
-                for scale in scales:
+                for widest, scale in [(True, s) for s in scales] + [
+                    (False, s) for s in scales
+                ]:
+                    goal = "the margin maximised" if widest else "small gains"
                     try:
                         return attempt(
                             level,
-                            tight,
+                            solver_options,
                             named(
-                                f"bound fixed {delta:g} above the solver's value", scale
+                                f"bound fixed {delta:g} above the solver's value, "
+                                + goal,
+                                scale,
                             ),
                             scale,
+                            widest,
                         )
                     except InfeasibleError:
                         continue

@@ -69,7 +69,7 @@ def _mixed_setup(A, B1, B2, C1, D11, D12, C2, D22, margin: float):
         """Scalarised ``(a gamma + b eta) / (a + b)`` or epsilon-constrained ``min
         gamma, eta <= eta_cap``."""
 
-        def build(X, Y, verts=verts):
+        def build(X, Y, verts=verts, margin=margin):
             g, eta = cp.Variable(nonneg=True), cp.Variable(nonneg=True)
             Q = cp.Variable((dims["nz2"], dims["nz2"]), symmetric=True)
             cons = [
@@ -367,7 +367,7 @@ def hinf_region_state_feedback(
             (_region_block(L, M, X, N, bmat), -1) for L, M in regs
         ]
 
-    def build(X, Y, verts=verts):
+    def build(X, Y, verts=verts, margin=margin):
         g = cp.Variable(nonneg=True)
         cons = [
             c

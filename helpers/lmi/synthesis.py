@@ -119,7 +119,7 @@ def hinf_state_feedback(
     }
     dims = _check_dims(verts, spec)
 
-    def build(X, Y, verts=verts):
+    def build(X, Y, verts=verts, margin=margin):
         g = cp.Variable(nonneg=True)
         cons = [
             c
@@ -189,7 +189,7 @@ def h2_state_feedback(
     }
     dims = _check_dims(verts, spec)
 
-    def build(X, Y, verts=verts):
+    def build(X, Y, verts=verts, margin=margin):
         Q = cp.Variable((dims["nz"], dims["nz"]), symmetric=True)
         cons = [
             c
@@ -230,7 +230,7 @@ def _l1_setup(A, B1, B2, C3, D31, D32, margin: float):
     dims = _check_dims(verts, spec)
 
     def build_with(lam):
-        def build(X, Y, verts=verts):
+        def build(X, Y, verts=verts, margin=margin):
             zeta = cp.Variable(nonneg=True)
             mu = cp.Variable(nonneg=True)
             cons = [mu >= margin]

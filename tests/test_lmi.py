@@ -5,14 +5,6 @@ import re
 import numpy as np
 import pytest
 import scipy.linalg as sla
-
-from helpers.lmi import (
-    InfeasibleError,
-    h2_state_feedback,
-    hinf_state_feedback,
-    l1_state_feedback,
-    lyapunov_stability,
-)
 from problems import (
     h2_norm,
     h2_optimum,
@@ -20,6 +12,14 @@ from problems import (
     hinf_optimum,
     hinf_sweep,
     make_plants,
+)
+
+from helpers.lmi import (
+    InfeasibleError,
+    h2_state_feedback,
+    hinf_state_feedback,
+    l1_state_feedback,
+    lyapunov_stability,
 )
 
 PLANTS = make_plants()
@@ -70,7 +70,8 @@ def test_hinf_backoff_gain_meets_bound_independently(p):
 
 
 def test_near_optimal_gain_blows_up_and_backoff_tames_it():
-    # Double integrator: the H-inf infimum (gamma = 1) is approached only with unbounded gains.
+    # Double integrator: the H-inf infimum (gamma = 1) is approached only with unbounded
+    # gains.
     p = PLANTS[0]
     opt = hinf_state_feedback(p.A, p.B1, p.B2, p.C, _d11(p), p.D)
     soft = hinf_state_feedback(p.A, p.B1, p.B2, p.C, _d11(p), p.D, backoff=0.05)
@@ -110,7 +111,8 @@ def test_design_at_a_chosen_bound():
 
 
 def _impulse_l1(Acl, B, C, T=40.0, N=40001):
-    """Per-output L1 norms of the impulse response C e^{A t} B (single input), trapezoid rule."""
+    """Per-output L1 norms of the impulse response C e^{A t} B (single input),
+    trapezoid rule."""
     t = np.linspace(0.0, T, N)
     E = sla.expm(Acl * (t[1] - t[0]))
     x = B[:, 0].copy()
@@ -128,7 +130,8 @@ def test_l1_bound_holds_for_worst_case_inputs(p, lam):
     res = l1_state_feedback(p.A, p.B1, p.B2, p.C, _d11(p), p.D, lam)
     Acl, Ccl = p.A + p.B1 @ res.K, p.C + p.D @ res.K
     assert _hurwitz(Acl)
-    # With one disturbance, sup |z_i| for |w| <= 1 equals the L1 norm of the impulse response h_i
+    # With one disturbance, sup |z_i| for |w| <= 1 equals the L1 norm of the impulse
+    # response h_i
     # (input w = sign h_i(T - t)); the Euclidean peak of z is at least that.
     l1 = _impulse_l1(Acl, p.B2, Ccl)
     assert l1.max() <= res.norm
@@ -214,14 +217,17 @@ def test_lyapunov_no_certificate_for_axis_or_unstable_eigenvalues():
 
 
 def test_common_lyapunov_function_for_switched_systems():
-    # Each matrix is Hurwitz (eigenvalues -0.1 +- i), but their average has eigenvalue +0.65:
-    # a common quadratic Lyapunov function would make every convex combination stable, so none exists.
+    # Each matrix is Hurwitz (eigenvalues -0.1 +- i), but their average has eigenvalue
+    # +0.65:
+    # a common quadratic Lyapunov function would make every convex combination stable,
+    # so none exists.
     A1 = np.array([[-0.1, 2.0], [-0.5, -0.1]])
     A2 = np.array([[-0.1, -0.5], [2.0, -0.1]])
     assert _hurwitz(A1) and _hurwitz(A2) and not _hurwitz((A1 + A2) / 2)
     assert lyapunov_stability(A1).stable and lyapunov_stability(A2).stable
     assert not lyapunov_stability([A1, A2]).stable
-    # two matrices sharing P = I (both with negative definite symmetric part) do have one
+    # two matrices sharing P = I (both with negative definite symmetric part) do have
+    # one
     B1, B2 = np.array([[-1.0, 1.0], [-1.0, -1.0]]), np.array([[-2.0, 0.0], [0.5, -1.0]])
     cert = lyapunov_stability([B1, B2])
     assert cert.stable
@@ -303,7 +309,8 @@ def test_bad_options(opts, msg):
         hinf_state_feedback(**GOOD, **opts)
 
 
-# --------------------------------------------------------------------------- mixed and regions
+# --------------------------------------------------------------------------- mixed and
+# regions
 from helpers.lmi import (  # noqa: E402
     hinf_region_state_feedback,
     mixed_hinf_h2_state_feedback,
@@ -377,7 +384,8 @@ def test_mixed_design_meets_both_bounds_independently():
         )
 
 
-# --------------------------------------------------------------------------- timings, solver options, sweeps
+# --------------------------------------------------------------------------- timings,
+# solver options, sweeps
 import cvxpy as cp  # noqa: E402
 from cvxpy.reductions.solvers.solving_chain import SolvingChain  # noqa: E402
 
@@ -412,7 +420,8 @@ def test_timings_split_the_total_into_stages():
 @pytest.mark.filterwarnings("ignore:Solution may be inaccurate")
 def test_solver_options_reach_the_solver():
     p = PLANTS[1]
-    # Clarabel stopped after two iterations: cvxpy status 'user_limit', reported with the time spent
+    # Clarabel stopped after two iterations: cvxpy status 'user_limit', reported with
+    # the time spent
     with pytest.raises(LMIError, match="user_limit") as info:
         hinf_state_feedback(
             p.A, p.B1, p.B2, p.C, _d11(p), p.D, solver_options={"max_iter": 2}
@@ -422,8 +431,10 @@ def test_solver_options_reach_the_solver():
     assert (
         np.isfinite(info.value.value) and info.value.value > 0
     )  # the unverified level of the last iterate
-    # SCS with a loose tolerance: "optimal" only to 1e-2, so the strict check (margin 1e-7) must refuse the
-    # point; the exception keeps the unverified value and the failing eigenvalue for diagnosis
+    # SCS with a loose tolerance: "optimal" only to 1e-2, so the strict check (margin
+    # 1e-7) must refuse the
+    # point; the exception keeps the unverified value and the failing eigenvalue for
+    # diagnosis
     opt, _ = h2_optimum(p)
     with pytest.raises(VerificationError, match="fails the independent check") as info:
         h2_state_feedback(
@@ -506,7 +517,8 @@ def test_mixed_sweep_equals_rebuilt_problems_and_traces_a_front():
 
 
 def test_sweeps_canonicalise_once(monkeypatch):
-    # cvxpy's reduction chain (the compilation) runs once for a parametrized sweep, once per point when rebuilt
+    # cvxpy's reduction chain (the compilation) runs once for a parametrized sweep, once
+    # per point when rebuilt
     calls = []
     apply = SolvingChain.apply
     monkeypatch.setattr(

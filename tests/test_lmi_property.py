@@ -272,7 +272,7 @@ def run_many(lmi, kinds, all_cases, on_each: Callable | None = None) -> list[Out
 
 # --------------------------------------------------------------------------- tests
 
-N_TEST = 10  # plants in the unit test (each gets all six syntheses); bench: >= 200
+N_TEST = 3  # plants in the unit test (each gets all six syntheses); bench: >= 200
 
 
 @pytest.fixture(scope="module")

@@ -46,11 +46,25 @@ bound holds at every vertex and, by convexity, on the whole polytope.
 
 Strict inequalities: cvxpy has none, so ``M < 0`` is imposed as
 ``M <= -margin I`` (and ``X >= margin I``), with ``margin`` a documented
-keyword (default ``1e-7``; all the problems here are scaled to O(1)).
-Every result is gated on the solver status, then checked without the solver:
-the LMI matrices rebuilt in numpy from the returned values must be definite
-with the right sign, and ``A + B1 K`` must be Hurwitz at every vertex. A
-failed check raises; a gain is never returned unverified.
+keyword (default ``1e-7``, for data of order one). Every result is gated on
+the solver status, then checked without the solver, on the plant as the caller
+gave it: the LMI matrices rebuilt in numpy from the returned values must be
+definite with the right sign, by more than the rounding errors of the check
+relative to each block's own diagonal, and ``A + B1 K`` must be Hurwitz at
+every vertex. ``optimal_inaccurate`` is accepted when this check passes (and
+reported in ``status``). A gain is never returned unverified.
+
+Units and the fallback ladder (:mod:`helpers.lmi._engine`,
+:mod:`helpers.lmi._scaling`; the appendix "LMI practice"): the first solve is
+the problem as given, unless the data are badly scaled (balancing scalings
+spanning more than three decades), in which case it is the plant balanced by
+diagonal state and input scalings (powers of two), which leave every bound
+unchanged. When the first solve is not certified, the ladder tries the other
+scaling, tighter solver tolerances, then the bound fixed 1e-6 to 1e-4 above
+the solver's value with the margin maximised, then with small gains.
+``extra["steps"]`` records every rung, ``extra["scaling"]`` the scalings used
+and ``extra["relative_margin"]`` the margin achieved; an exception means that
+no rung gave a certified design, and lists the rungs tried (``exc.steps``).
 
 Near-optimal gains: the infimum of gamma is often approached only as X tends
 to a singular matrix, so ``K = Y X^{-1}`` grows without bound (closed-loop

@@ -274,9 +274,10 @@ def property_sweep(count: int) -> tuple[list[SummaryRow], list[str]]:
 
 
 def run(quick: bool = False, cap: float | None = None,
-        repeats: int | None = None, plants: int = PROPERTY_PLANTS) -> tuple[list[SummaryRow], list[str]]:
+        repeats: int | None = None, plants: int | None = None) -> tuple[list[SummaryRow], list[str]]:
     """Measure; return the rows of ``make bench``'s table and the detail tables (Markdown)."""
     repeats = repeats or (1 if quick else 3)
+    plants = (20 if quick else PROPERTY_PLANTS) if plants is None else plants
     cap = cap or (3.0 if quick else 6.0)
     sizes = (4, 8, 12, 16) if quick else (4, 8, 12, 16, 24, 32, 48)
     out: list[str] = []
@@ -429,9 +430,7 @@ def main(argv: list[str]) -> int:
     ap.add_argument("--plants", type=int, default=None,
                     help="plants of the property sweep (default 200, quick 20; 0: none)")
     args = ap.parse_args(argv)
-    rows, detail = run(args.quick, args.cap, args.repeats,
-                       args.plants if args.plants is not None else 20 if args.quick
-                       else PROPERTY_PLANTS)
+    rows, detail = run(args.quick, args.cap, args.repeats, args.plants)
     print(markdown([r.cells() for r in rows], HEADER))
     for d in detail:
         print("\n" + d)

@@ -1,4 +1,5 @@
-"""State-feedback synthesis by linear matrix inequalities (cvxpy + Clarabel).
+# ruff: noqa: E501, B904, F401, UP
+"""The LMI routines of helpers.lmi before issue 16 (commit b3b537c), kept for `make bench` only: the before-and-after success rates. Not part of the book; do not import elsewhere.
 
 Notation of the quadcopter report::
 
@@ -89,10 +90,12 @@ from typing import Any
 import cvxpy as cp
 import numpy as np
 
-from ._lmi_names import LMI_NAMES
-from ._validation import DimensionError, as_finite_array
+from helpers._lmi_names import LMI_NAMES
+from helpers._validation import DimensionError, as_finite_array
 
-__all__ = list(LMI_NAMES)  # listed in _lmi_names.py, which helpers/__init__ reads without cvxpy
+__all__ = list(
+    LMI_NAMES
+)  # listed in _lmi_names.py, which helpers/__init__ reads without cvxpy
 
 SOLVERS = ("CLARABEL", "SCS")
 
@@ -114,14 +117,19 @@ class LMIError(RuntimeError):
         Seconds spent until the failure, by stage.
     """
 
-    def __init__(self, message: str, *, status: str | None = None, value: float | None = None,
-                 worst_lmi_eig: float | None = None) -> None:
+    def __init__(
+        self,
+        message: str,
+        *,
+        status: str | None = None,
+        value: float | None = None,
+        worst_lmi_eig: float | None = None,
+    ) -> None:
         super().__init__(message)
         self.status = status
         self.value = value
         self.worst_lmi_eig = worst_lmi_eig
         self.timings: Timings | None = None
-        self.steps: tuple[str, ...] = ()  # the ladder steps tried (see _synthesize)
 
 
 class InfeasibleError(LMIError):
@@ -166,12 +174,19 @@ class Timings:
     @property
     def other(self) -> float:
         """``total`` minus the four stages: interface and input tests."""
-        return self.total - (self.construction + self.compile + self.solve + self.verify)
+        return self.total - (
+            self.construction + self.compile + self.solve + self.verify
+        )
 
     def __add__(self, other: Timings) -> Timings:
         if not isinstance(other, Timings):
             return NotImplemented
-        return Timings(*(a + b for a, b in zip(dataclasses.astuple(self), dataclasses.astuple(other))))
+        return Timings(
+            *(
+                a + b
+                for a, b in zip(dataclasses.astuple(self), dataclasses.astuple(other))
+            )
+        )
 
 
 @dataclass(frozen=True)
@@ -253,6 +268,7 @@ class StabilityCertificate:
 # input handling
 # ---------------------------------------------------------------------------
 
+
 def _as_vertices(args: Mapping[str, Any]) -> tuple[list[dict[str, np.ndarray]], int]:
     """Turn matrices or vertex lists into a list of per-vertex dicts (common length).
 
@@ -265,7 +281,9 @@ def _as_vertices(args: Mapping[str, Any]) -> tuple[list[dict[str, np.ndarray]], 
         if isinstance(val, (list, tuple)) and len(val) == 0:
             raise ValueError(f"{name} is an empty vertex list")
         if isinstance(val, (list, tuple)) and np.ndim(val[0]) == 2:
-            lists[name] = [as_finite_array(f"{name}[{i}]", v) for i, v in enumerate(val)]
+            lists[name] = [
+                as_finite_array(f"{name}[{i}]", v) for i, v in enumerate(val)
+            ]
             if first_list is None:
                 first_list = (name, len(val))
             elif len(val) != first_list[1]:
@@ -276,11 +294,15 @@ def _as_vertices(args: Mapping[str, Any]) -> tuple[list[dict[str, np.ndarray]], 
         else:
             lists[name] = [as_finite_array(name, val)]
     L = 1 if first_list is None else first_list[1]
-    verts = [{k: (v[i] if len(v) > 1 else v[0]) for k, v in lists.items()} for i in range(L)]
+    verts = [
+        {k: (v[i] if len(v) > 1 else v[0]) for k, v in lists.items()} for i in range(L)
+    ]
     return verts, L
 
 
-def _check_dims(verts: list[dict[str, np.ndarray]], spec: Mapping[str, tuple[str, str]]) -> dict[str, int]:
+def _check_dims(
+    verts: list[dict[str, np.ndarray]], spec: Mapping[str, tuple[str, str]]
+) -> dict[str, int]:
     """Check every matrix against symbolic dimensions; A fixes n, the others fix the rest."""
     dims: dict[str, int] = {}
     origin: dict[str, str] = {}
@@ -290,7 +312,9 @@ def _check_dims(verts: list[dict[str, np.ndarray]], spec: Mapping[str, tuple[str
         for name, (r, c) in spec.items():
             M = v[name]
             if M.ndim != 2:
-                raise DimensionError(f"{name}{tag} must be a 2-D matrix; got shape {M.shape}")
+                raise DimensionError(
+                    f"{name}{tag} must be a 2-D matrix; got shape {M.shape}"
+                )
             if name == "A" and M.shape[0] != M.shape[1]:
                 raise DimensionError(f"A{tag} must be square; got {M.shape}")
             for sym, size in ((r, M.shape[0]), (c, M.shape[1])):
@@ -307,7 +331,9 @@ def _check_dims(verts: list[dict[str, np.ndarray]], spec: Mapping[str, tuple[str
     return dims
 
 
-def _check_options(margin: float, solver: str, bound: float | None, backoff: float | None) -> str:
+def _check_options(
+    margin: float, solver: str, bound: float | None, backoff: float | None
+) -> str:
     if not (np.isfinite(margin) and margin > 0):
         raise ValueError(f"margin must be a positive finite number; got {margin!r}")
     s = str(solver).upper()
@@ -318,7 +344,9 @@ def _check_options(margin: float, solver: str, bound: float | None, backoff: flo
     if bound is not None and not (np.isfinite(bound) and bound > 0):
         raise ValueError(f"bound must be a positive finite number; got {bound!r}")
     if backoff is not None and not (np.isfinite(backoff) and backoff > 0):
-        raise ValueError(f"backoff must be a positive finite fraction (e.g. 0.05); got {backoff!r}")
+        raise ValueError(
+            f"backoff must be a positive finite fraction (e.g. 0.05); got {backoff!r}"
+        )
     return s
 
 
@@ -329,6 +357,7 @@ def _check_options(margin: float, solver: str, bound: float | None, backoff: flo
 # +1 means "matrix > 0". With cvxpy variables it gives the constraints; with
 # the numerical solution it gives the matrices the verification checks.
 
+
 def _eye(k: int) -> np.ndarray:
     return np.eye(k)
 
@@ -337,7 +366,13 @@ def _blocks_hinf(v, X, Y, gamma, bmat):
     M = v["A"] @ X + v["B1"] @ Y
     Z = v["C1"] @ X + v["D12"] @ Y
     nw, nz = v["B2"].shape[1], v["C1"].shape[0]
-    big = bmat([[M + M.T, v["B2"], Z.T], [v["B2"].T, -gamma * _eye(nw), v["D11"].T], [Z, v["D11"], -gamma * _eye(nz)]])
+    big = bmat(
+        [
+            [M + M.T, v["B2"], Z.T],
+            [v["B2"].T, -gamma * _eye(nw), v["D11"].T],
+            [Z, v["D11"], -gamma * _eye(nz)],
+        ]
+    )
     return [(big, -1)]
 
 
@@ -397,26 +432,38 @@ def _check_solver_options(solver_options: Mapping[str, Any] | None) -> dict[str,
     if solver_options is None:
         return {}
     if not isinstance(solver_options, Mapping):
-        raise ValueError(f"solver_options must be a mapping of option names to values; got {solver_options!r}")
+        raise ValueError(
+            f"solver_options must be a mapping of option names to values; got {solver_options!r}"
+        )
     opts = dict(solver_options)
     for key in opts:
         if not isinstance(key, str):
-            raise ValueError(f"solver_options keys must be option names (str); got {key!r}")
+            raise ValueError(
+                f"solver_options keys must be option names (str); got {key!r}"
+            )
     if "solver" in opts:
-        raise ValueError("solver_options must not contain 'solver'; pass solver= instead")
+        raise ValueError(
+            "solver_options must not contain 'solver'; pass solver= instead"
+        )
     return opts
 
 
-def _solve(prob: cp.Problem, solver: str, options: Mapping[str, Any], what: str) -> float:
+def _solve(
+    prob: cp.Problem, solver: str, options: Mapping[str, Any], what: str
+) -> float:
     """Solve, gate on the status, return the wall time of ``prob.solve``."""
     t0 = time.perf_counter()
     try:
         prob.solve(solver=solver, **options)
     except TypeError as exc:  # an option the solver does not know
-        raise ValueError(f"solver_options: {solver} rejected an option ({exc})") from None
+        raise ValueError(
+            f"solver_options: {solver} rejected an option ({exc})"
+        ) from None
     except cp.error.SolverError as exc:
-        raise LMIError(f"{what}: solver {solver} failed without a status ({exc}); the problem may be "
-                       "badly scaled or infeasible", status="solver_error") from None
+        raise LMIError(
+            f"{what}: solver {solver} failed without a status ({exc}); the problem may be "
+            "badly scaled or infeasible"
+        ) from None
     dt = time.perf_counter() - t0
     if prob.status in (cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE):
         raise InfeasibleError(
@@ -424,10 +471,11 @@ def _solve(prob: cp.Problem, solver: str, options: Mapping[str, Any], what: str)
             "is (A, B1) stabilisable at every vertex, and is the requested bound achievable?",
             status=prob.status,
         )
-    if prob.status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
-        raise LMIError(f"{what}: solver {solver} returned status {prob.status!r}, not 'optimal'", status=prob.status)
-    # 'optimal_inaccurate' goes on to the independent check, which decides; the
-    # result reports the status either way.
+    if prob.status != cp.OPTIMAL:
+        raise LMIError(
+            f"{what}: solver {solver} returned status {prob.status!r}, not 'optimal'",
+            status=prob.status,
+        )
     return dt
 
 
@@ -445,7 +493,9 @@ def _check_stabilizable(verts: list[dict[str, np.ndarray]], what: str) -> None:
         for lam in np.linalg.eigvals(A):
             if lam.real < -1e-9 * scale:
                 continue
-            smin = np.linalg.svd(np.hstack([A - lam * np.eye(n), B]), compute_uv=False)[-1]
+            smin = np.linalg.svd(np.hstack([A - lam * np.eye(n), B]), compute_uv=False)[
+                -1
+            ]
             if smin < 1e-9 * scale:
                 tag = f" at vertex {i}" if len(verts) > 1 else ""
                 raise InfeasibleError(
@@ -454,8 +504,12 @@ def _check_stabilizable(verts: list[dict[str, np.ndarray]], what: str) -> None:
                 )
 
 
-_WHAT = {"hinf": "H-infinity synthesis", "h2": "H2 synthesis", "l1": "peak-to-peak synthesis",
-         "mixed": "mixed H-infinity/H2 synthesis"}
+_WHAT = {
+    "hinf": "H-infinity synthesis",
+    "h2": "H2 synthesis",
+    "l1": "peak-to-peak synthesis",
+    "mixed": "mixed H-infinity/H2 synthesis",
+}
 
 
 class _Clock:
@@ -502,8 +556,13 @@ class _Spec:
     norm_to_level: Callable[[float], float] = _identity
 
 
-def _program(dims: dict[str, int], build: Callable[..., tuple[list, Any, dict]], margin: float,
-             level_cap: float | None, clock: _Clock) -> _Program:
+def _program(
+    dims: dict[str, int],
+    build: Callable[..., tuple[list, Any, dict]],
+    margin: float,
+    level_cap: float | None,
+    clock: _Clock,
+) -> _Program:
     """Build the problem: the method's LMIs, ``X >= margin I``, and the objective.
 
     Without ``level_cap`` the objective is the level (gamma, trace Q, zeta). With
@@ -523,7 +582,8 @@ def _program(dims: dict[str, int], build: Callable[..., tuple[list, Any, dict]],
         cons += [
             level <= level_cap,
             cp.bmat([[kappa * np.eye(nu), Y], [Y.T, np.eye(n)]]) >> 0,  # |Y|^2 <= kappa
-            cp.bmat([[X, np.eye(n)], [np.eye(n), kappa * np.eye(n)]]) >> 0,  # X >= I / kappa
+            cp.bmat([[X, np.eye(n)], [np.eye(n), kappa * np.eye(n)]])
+            >> 0,  # X >= I / kappa
         ]
         objective = cp.Minimize(kappa)
         aux = dict(aux, kappa=kappa)
@@ -532,32 +592,65 @@ def _program(dims: dict[str, int], build: Callable[..., tuple[list, Any, dict]],
     return prog
 
 
-def _run(prog: _Program, solver: str, options: Mapping[str, Any], what: str, clock: _Clock,
-         level_to_norm: Callable[[float], float]) -> tuple[np.ndarray, np.ndarray, float, dict[str, Any], float]:
+def _run(
+    prog: _Program,
+    solver: str,
+    options: Mapping[str, Any],
+    what: str,
+    clock: _Clock,
+    level_to_norm: Callable[[float], float],
+) -> tuple[np.ndarray, np.ndarray, float, dict[str, Any], float]:
     """Solve ``prog`` (status-gated) and read X, Y, the level and the auxiliary values."""
     prob = prog.prob
-    stats_before = prob.solver_stats  # a re-solved problem keeps the previous stats until the solver returns
+    stats_before = (
+        prob.solver_stats
+    )  # a re-solved problem keeps the previous stats until the solver returns
     try:
         wall = _solve(prob, solver, options, what)
     except LMIError as exc:
         lv = prog.level.value  # current only when the solver returned a status
-        if exc.status not in (None, "solver_error") and exc.value is None and lv is not None \
-                and np.isfinite(lv):
+        if (
+            exc.status is not None
+            and exc.value is None
+            and lv is not None
+            and np.isfinite(lv)
+        ):
             exc.value = level_to_norm(float(lv))
         raise
     finally:
         if prob.compilation_time is not None:
             clock.add("compile", prob.compilation_time)
         stats = prob.solver_stats
-        if stats is not None and stats is not stats_before and stats.solve_time is not None:
+        if (
+            stats is not None
+            and stats is not stats_before
+            and stats.solve_time is not None
+        ):
             clock.add("solve", stats.solve_time)
-    vals = {k: (np.asarray(a.value) if not np.isscalar(a.value) else float(a.value)) for k, a in prog.aux.items()}
-    return np.asarray(prog.X.value), np.asarray(prog.Y.value), float(prog.level.value), vals, wall
+    vals = {
+        k: (np.asarray(a.value) if not np.isscalar(a.value) else float(a.value))
+        for k, a in prog.aux.items()
+    }
+    return (
+        np.asarray(prog.X.value),
+        np.asarray(prog.Y.value),
+        float(prog.level.value),
+        vals,
+        wall,
+    )
 
 
-def _certify(what: str, verts: list[dict[str, np.ndarray]], numeric: Callable, X: np.ndarray, Y: np.ndarray,
-             vals: dict[str, Any], margin: float, value: float,
-             clock: _Clock) -> tuple[np.ndarray, np.ndarray, float, tuple[np.ndarray, ...]]:
+def _certify(
+    what: str,
+    verts: list[dict[str, np.ndarray]],
+    numeric: Callable,
+    X: np.ndarray,
+    Y: np.ndarray,
+    vals: dict[str, Any],
+    margin: float,
+    value: float,
+    clock: _Clock,
+) -> tuple[np.ndarray, np.ndarray, float, tuple[np.ndarray, ...]]:
     """The independent check (numpy only): strict LMIs, K = Y X^{-1}, Hurwitz at every vertex."""
     t0 = time.perf_counter()
     try:
@@ -569,145 +662,82 @@ def _certify(what: str, verts: list[dict[str, np.ndarray]], numeric: Callable, X
             raise VerificationError(
                 f"{what}: the returned (X, Y) do not satisfy the LMIs strictly (worst eigenvalue {worst:.3g} >= 0; "
                 f"margin {margin:g}); rescale the problem or raise margin",
-                status=cp.OPTIMAL, value=value, worst_lmi_eig=worst,
+                status=cp.OPTIMAL,
+                value=value,
+                worst_lmi_eig=worst,
             )
         try:
             K = np.linalg.solve(X, Y.T).T  # Y X^{-1}, X symmetric
         except np.linalg.LinAlgError:
-            raise VerificationError(f"{what}: X is singular, no gain can be formed", status=cp.OPTIMAL,
-                                    value=value, worst_lmi_eig=worst) from None
+            raise VerificationError(
+                f"{what}: X is singular, no gain can be formed",
+                status=cp.OPTIMAL,
+                value=value,
+                worst_lmi_eig=worst,
+            ) from None
         poles = tuple(np.linalg.eigvals(v["A"] + v["B1"] @ K) for v in verts)
         worst_re = max(float(p.real.max()) for p in poles)
         if not worst_re < 0:
-            raise VerificationError(f"{what}: A + B1 K is not Hurwitz at every vertex (max Re = {worst_re:.3g})",
-                                    status=cp.OPTIMAL, value=value, worst_lmi_eig=worst)
+            raise VerificationError(
+                f"{what}: A + B1 K is not Hurwitz at every vertex (max Re = {worst_re:.3g})",
+                status=cp.OPTIMAL,
+                value=value,
+                worst_lmi_eig=worst,
+            )
     finally:
         clock.add("verify", time.perf_counter() - t0)
     return X, K, worst, poles
 
 
-#: Tighter Clarabel tolerances for the second rung of the ladder.
-_TIGHT = {"CLARABEL": {"tol_gap_abs": 1e-10, "tol_gap_rel": 1e-10, "tol_feas": 1e-10,
-                       "max_iter": 400}}
-#: How far above the solver's (uncertified) value the third rung fixes the bound.
-_BOUND_STEPS = (1e-6, 1e-5, 1e-4)
-
-
-def _reason(exc: LMIError) -> str:
-    if isinstance(exc, VerificationError):
-        w = exc.worst_lmi_eig
-        return ("its point fails the independent check"
-                + (f" (an LMI violated by {w:.2g})" if w is not None else ""))
-    if exc.status == "solver_error":
-        return "the solver stopped without an answer"
-    return f"the solver returned status {exc.status!r}"
-
-
-def _synthesize(spec: _Spec, *, bound: float | None, backoff: float | None, margin: float, solver: str,
-                solver_options: Mapping[str, Any]) -> Synthesis:
-    """Solve, verify, and return the result with its timings; on failure, climb the ladder.
-
-    The ladder (each step recorded in ``extra["steps"]``): (1) the problem as asked;
-    (2) the same with tighter solver tolerances; (3) when the optimum was asked for,
-    the bound fixed 1e-6, 1e-5, then 1e-4 (relative) above the solver's uncertified
-    value, with small gains as the objective (this keeps X away from singular, where
-    the infimum sits). Nothing after (1) runs when (1) is certified. When a requested
-    bound cannot be certified, the optimum is computed to tell whether the bound is
-    below it (then :class:`InfeasibleError`).
-    """
-    kind, verts, dims, build, numeric = spec.kind, spec.verts, spec.dims, spec.build, spec.numeric
+def _synthesize(
+    spec: _Spec,
+    *,
+    bound: float | None,
+    backoff: float | None,
+    margin: float,
+    solver: str,
+    solver_options: Mapping[str, Any],
+) -> Synthesis:
+    """Solve once (twice with a back-off), verify, and return the result with its timings."""
+    kind, verts, dims, build, numeric = (
+        spec.kind,
+        spec.verts,
+        spec.dims,
+        spec.build,
+        spec.numeric,
+    )
     level_to_norm, norm_to_level = spec.level_to_norm, spec.norm_to_level
     clock = _Clock()
     what = _WHAT[kind]
     extra: dict[str, Any] = {"vertices": len(verts)}
-    steps: list[str] = []
-    tight = dict(_TIGHT.get(solver, {}), **solver_options)
-
-    def attempt(cap: float | None, options: Mapping[str, Any], label: str):
-        prog = _program(dims, build, margin, cap, clock)
-        try:
-            X, Y, level, vals, dt = _run(prog, solver, options, what, clock, level_to_norm)
-            X, K, worst, poles = _certify(what, verts, numeric, X, Y, vals, margin,
-                                          level_to_norm(level), clock)
-        except InfeasibleError:
-            raise
-        except LMIError as exc:
-            steps.append(f"{label}: not certified, {_reason(exc)}")
-            raise
-        steps.append(f"{label}: certified (solver status {prog.prob.status!r})")
-        return prog, X, Y, K, level, vals, dt, worst, poles
-
-    def ladder(cap: float | None, first: str):
-        try:
-            return attempt(cap, solver_options, first)
-        except InfeasibleError:
-            raise
-        except LMIError as exc:
-            best = exc.value
-            last = exc
-        if solver in _TIGHT and tight != dict(solver_options):
-            try:
-                return attempt(cap, tight, "the same with tighter solver tolerances")
-            except InfeasibleError:
-                raise
-            except LMIError as exc:
-                best = exc.value if exc.value is not None else best
-                last = exc
-        if cap is None and best is not None and np.isfinite(best) and best > 0:
-            for delta in _BOUND_STEPS:
-                level = norm_to_level((1.0 + delta) * best)
-                try:
-                    return attempt(level, tight, f"bound fixed {delta:g} above the solver's value")
-                except InfeasibleError:
-                    continue
-                except LMIError as exc:
-                    last = exc
-        raise last
-
     try:
         _check_stabilizable(verts, what)
         if backoff is not None:
-            prog_opt, _, _, _, level_opt, _, dt0, _, _ = ladder(None, "the optimum")
-            opt = level_to_norm(level_opt)
-            extra["optimum"] = opt
+            prog = _program(dims, build, margin, None, clock)
+            _, _, level_opt, _, dt0 = _run(
+                prog, solver, solver_options, what, clock, level_to_norm
+            )
+            extra["optimum"] = level_to_norm(level_opt)
             extra["solve_time_optimum"] = dt0
-            cap = norm_to_level((1.0 + backoff) * opt)
+            cap = norm_to_level((1.0 + backoff) * level_to_norm(level_opt))
         elif bound is not None:
             cap = norm_to_level(bound)
         else:
             cap = None
-        label = "the optimum" if cap is None else "the requested bound"
-        try:
-            prog, X, Y, K, level, vals, dt, worst, poles = ladder(cap, label)
-        except InfeasibleError:
-            raise
-        except LMIError as exc:
-            if cap is None:
-                raise _no_design(what, None, exc, steps) from None
-            # Is the bound below what can be reached at all? Solve for the optimum.
-            try:
-                _, _, _, _, lv, _, _, _, _ = ladder(None, "the optimum, to compare")
-                reach: float | None = level_to_norm(lv)
-            except LMIError as exc2:
-                reach = exc2.value
-            asked = level_to_norm(cap)
-            if reach is not None and np.isfinite(reach) and asked < reach * (1 - 1e-6):
-                raise InfeasibleError(
-                    f"{what}: infeasible: the requested bound {asked:.6g} is below the optimum "
-                    f"{reach:.6g}, so no design meets it; ask for a bound of at least "
-                    f"{reach * 1.01:.4g} (or pass backoff=0.01 instead of bound=)",
-                    status="infeasible", value=reach,
-                ) from None
-            raise _no_design(what, asked, exc, steps) from None
+        prog = _program(dims, build, margin, cap, clock)
+        X, Y, level, vals, dt = _run(
+            prog, solver, solver_options, what, clock, level_to_norm
+        )
         extra["solve_time"] = dt
         extra.update(vals)
+        X, K, worst, poles = _certify(
+            what, verts, numeric, X, Y, vals, margin, level_to_norm(level), clock
+        )
     except LMIError as exc:
         exc.timings = clock.timings()
-        exc.steps = tuple(steps)
         raise
     if cap is not None:
         extra["level_cap"] = level_to_norm(cap)
-    extra["steps"] = tuple(steps)
     return Synthesis(
         K=K,
         norm=level_to_norm(level),
@@ -724,25 +754,17 @@ def _synthesize(spec: _Spec, *, bound: float | None, backoff: float | None, marg
     )
 
 
-def _no_design(what: str, asked: float | None, exc: LMIError, steps: list[str]) -> LMIError:
-    """The error a reader gets when no step of the ladder certified a design."""
-    best = exc.value
-    goal = "the optimum" if asked is None else f"the bound {asked:.6g}"
-    reached = f"; the solver's best value was {best:.6g} (not certified)" if best else ""
-    err = type(exc)(
-        f"{what}: no certified design for {goal}{reached}: {_reason(exc)}. Tried: "
-        + "; ".join(steps)
-        + ". What to try: ask for a bound a little above the solver's value (bound=, or "
-        "backoff=0.01 for 1 % above the optimum), or give the states, inputs and outputs "
-        "similar magnitudes (units), or another solver (solver='SCS' with "
-        "solver_options={'eps': 1e-9}).",
-        status=exc.status, value=exc.value, worst_lmi_eig=exc.worst_lmi_eig,
-    )
-    return err
-
-
-def _sweep(spec: _Spec, parameter: cp.Parameter, values: Sequence[float], to_parameter: Callable[[float], float],
-           name: str, *, margin: float, solver: str, solver_options: Mapping[str, Any]) -> tuple[Synthesis, ...]:
+def _sweep(
+    spec: _Spec,
+    parameter: cp.Parameter,
+    values: Sequence[float],
+    to_parameter: Callable[[float], float],
+    name: str,
+    *,
+    margin: float,
+    solver: str,
+    solver_options: Mapping[str, Any],
+) -> tuple[Synthesis, ...]:
     """One problem built with ``parameter``; for each value: set it, re-solve, verify.
 
     Point i's ``vals[name]`` is ``values[i]`` (the numeric check reads it). The
@@ -750,7 +772,13 @@ def _sweep(spec: _Spec, parameter: cp.Parameter, values: Sequence[float], to_par
     holds cvxpy's one-off parametrized canonicalisation; sum the timings for
     the cost of the sweep.
     """
-    kind, verts, dims, numeric, level_to_norm = spec.kind, spec.verts, spec.dims, spec.numeric, spec.level_to_norm
+    kind, verts, dims, numeric, level_to_norm = (
+        spec.kind,
+        spec.verts,
+        spec.dims,
+        spec.numeric,
+        spec.level_to_norm,
+    )
     what = _WHAT[kind]
     clock = _Clock()
     out = []
@@ -761,28 +789,42 @@ def _sweep(spec: _Spec, parameter: cp.Parameter, values: Sequence[float], to_par
             raise RuntimeError(f"{what}: the parametrized problem is not DPP")
         for value in values:
             parameter.value = to_parameter(value)
-            try:
-                X, Y, level, vals, dt = _run(prog, solver, solver_options, f"{what} at {name} = {value:g}",
-                                             clock, level_to_norm)
-                vals[name] = value
-                X, K, worst, poles = _certify(f"{what} at {name} = {value:g}", verts, numeric, X, Y, vals,
-                                              margin, level_to_norm(level), clock)
-            except InfeasibleError:
-                raise
-            except LMIError:
-                # this point alone through the single-synthesis ladder (a new problem,
-                # built with the parameter at this value)
-                res = _synthesize(spec, bound=None, backoff=None, margin=margin, solver=solver,
-                                  solver_options=solver_options)
-                res.extra[name] = value
-                out.append(res)
-                clock = _Clock()
-                continue
-            out.append(Synthesis(
-                K=K, norm=level_to_norm(level), X=X, Y=np.asarray(Y), kind=kind, status=prog.prob.status,
-                solver=solver, margin=margin, worst_lmi_eig=worst, closed_loop_poles=poles,
-                extra={"vertices": len(verts), "solve_time": dt, **vals}, timings=clock.timings(),
-            ))
+            X, Y, level, vals, dt = _run(
+                prog,
+                solver,
+                solver_options,
+                f"{what} at {name} = {value:g}",
+                clock,
+                level_to_norm,
+            )
+            vals[name] = value
+            X, K, worst, poles = _certify(
+                f"{what} at {name} = {value:g}",
+                verts,
+                numeric,
+                X,
+                Y,
+                vals,
+                margin,
+                level_to_norm(level),
+                clock,
+            )
+            out.append(
+                Synthesis(
+                    K=K,
+                    norm=level_to_norm(level),
+                    X=X,
+                    Y=np.asarray(Y),
+                    kind=kind,
+                    status=prog.prob.status,
+                    solver=solver,
+                    margin=margin,
+                    worst_lmi_eig=worst,
+                    closed_loop_poles=poles,
+                    extra={"vertices": len(verts), "solve_time": dt, **vals},
+                    timings=clock.timings(),
+                )
+            )
             clock = _Clock()
     except LMIError as exc:
         exc.timings = clock.timings()
@@ -794,9 +836,20 @@ def _sweep(spec: _Spec, parameter: cp.Parameter, values: Sequence[float], to_par
 # public API
 # ---------------------------------------------------------------------------
 
+
 def hinf_state_feedback(
-    A, B1, B2, C1, D11, D12, *, bound: float | None = None, backoff: float | None = None,
-    margin: float = 1e-7, solver: str = "CLARABEL", solver_options: Mapping[str, Any] | None = None,
+    A,
+    B1,
+    B2,
+    C1,
+    D11,
+    D12,
+    *,
+    bound: float | None = None,
+    backoff: float | None = None,
+    margin: float = 1e-7,
+    solver: str = "CLARABEL",
+    solver_options: Mapping[str, Any] | None = None,
 ) -> Synthesis:
     """H-infinity state feedback ``u = K x`` minimising the bound gamma on ``||T_{w z_inf}||_inf``.
 
@@ -848,24 +901,50 @@ def hinf_state_feedback(
     s = _check_options(margin, solver, bound, backoff)
     opts = _check_solver_options(solver_options)
     verts, _ = _as_vertices(dict(A=A, B1=B1, B2=B2, C1=C1, D11=D11, D12=D12))
-    spec = {"A": ("n", "n"), "B1": ("n", "nu"), "B2": ("n", "nw"), "C1": ("nz", "n"), "D11": ("nz", "nw"), "D12": ("nz", "nu")}
+    spec = {
+        "A": ("n", "n"),
+        "B1": ("n", "nu"),
+        "B2": ("n", "nw"),
+        "C1": ("nz", "n"),
+        "D11": ("nz", "nw"),
+        "D12": ("nz", "nu"),
+    }
     dims = _check_dims(verts, spec)
 
     def build(X, Y):
         g = cp.Variable(nonneg=True)
-        cons = [c for v in verts for c in _as_constraints(_blocks_hinf(v, X, Y, g, cp.bmat), margin)]
+        cons = [
+            c
+            for v in verts
+            for c in _as_constraints(_blocks_hinf(v, X, Y, g, cp.bmat), margin)
+        ]
         return cons, g, {"gamma": g}
 
     def numeric(v, X, Y, vals):
         return _blocks_hinf(v, X, Y, vals["gamma"], np.block)
 
-    return _synthesize(_Spec("hinf", verts, dims, build, numeric),
-                       bound=bound, backoff=backoff, margin=margin, solver=s, solver_options=opts)
+    return _synthesize(
+        _Spec("hinf", verts, dims, build, numeric),
+        bound=bound,
+        backoff=backoff,
+        margin=margin,
+        solver=s,
+        solver_options=opts,
+    )
 
 
 def h2_state_feedback(
-    A, B1, B2, C2, D22, *, bound: float | None = None, backoff: float | None = None,
-    margin: float = 1e-7, solver: str = "CLARABEL", solver_options: Mapping[str, Any] | None = None,
+    A,
+    B1,
+    B2,
+    C2,
+    D22,
+    *,
+    bound: float | None = None,
+    backoff: float | None = None,
+    margin: float = 1e-7,
+    solver: str = "CLARABEL",
+    solver_options: Mapping[str, Any] | None = None,
 ) -> Synthesis:
     """H2 state feedback ``u = K x`` minimising the bound on ``||T_{w z_2}||_2``.
 
@@ -893,19 +972,39 @@ def h2_state_feedback(
     s = _check_options(margin, solver, bound, backoff)
     opts = _check_solver_options(solver_options)
     verts, _ = _as_vertices(dict(A=A, B1=B1, B2=B2, C2=C2, D22=D22))
-    spec = {"A": ("n", "n"), "B1": ("n", "nu"), "B2": ("n", "nw"), "C2": ("nz", "n"), "D22": ("nz", "nu")}
+    spec = {
+        "A": ("n", "n"),
+        "B1": ("n", "nu"),
+        "B2": ("n", "nw"),
+        "C2": ("nz", "n"),
+        "D22": ("nz", "nu"),
+    }
     dims = _check_dims(verts, spec)
 
     def build(X, Y):
         Q = cp.Variable((dims["nz"], dims["nz"]), symmetric=True)
-        cons = [c for v in verts for c in _as_constraints(_blocks_h2(v, X, Y, Q, cp.bmat), margin)]
+        cons = [
+            c
+            for v in verts
+            for c in _as_constraints(_blocks_h2(v, X, Y, Q, cp.bmat), margin)
+        ]
         return cons, cp.trace(Q), {"Q": Q}
 
     def numeric(v, X, Y, vals):
         return _blocks_h2(v, X, Y, _sym(vals["Q"]), np.block)
 
-    spec = _Spec("h2", verts, dims, build, numeric, lambda lv: float(np.sqrt(max(lv, 0.0))), lambda nm: nm**2)
-    return _synthesize(spec, bound=bound, backoff=backoff, margin=margin, solver=s, solver_options=opts)
+    spec = _Spec(
+        "h2",
+        verts,
+        dims,
+        build,
+        numeric,
+        lambda lv: float(np.sqrt(max(lv, 0.0))),
+        lambda nm: nm**2,
+    )
+    return _synthesize(
+        spec, bound=bound, backoff=backoff, margin=margin, solver=s, solver_options=opts
+    )
 
 
 def _positive(value: Any, name: str, note: str = "") -> float:
@@ -915,7 +1014,9 @@ def _positive(value: Any, name: str, note: str = "") -> float:
     except (TypeError, ValueError):
         raise ValueError(f"{name} must be a positive number; got {value!r}") from None
     if not (np.isfinite(v) and v > 0):
-        raise ValueError(f"{name} must be a positive finite number{note}; got {value!r}")
+        raise ValueError(
+            f"{name} must be a positive finite number{note}; got {value!r}"
+        )
     return v
 
 
@@ -923,17 +1024,28 @@ def _check_rate(lam: Any, name: str) -> float:
     return _positive(lam, name, " (the decay rate)")
 
 
-def _check_values(values: Any, name: str, check: Callable[[Any, str], float]) -> list[float]:
+def _check_values(
+    values: Any, name: str, check: Callable[[Any, str], float]
+) -> list[float]:
     """A non-empty 1-D sequence of sweep values, each checked by ``check(value, name[i])``."""
     if isinstance(values, (str, bytes)) or np.ndim(values) != 1 or len(values) == 0:
-        raise ValueError(f"{name} must be a non-empty 1-D sequence of numbers; got {values!r}")
+        raise ValueError(
+            f"{name} must be a non-empty 1-D sequence of numbers; got {values!r}"
+        )
     return [check(v, f"{name}[{i}]") for i, v in enumerate(values)]
 
 
 def _l1_setup(A, B1, B2, C3, D31, D32, margin: float):
     """Vertices, dimensions, a builder for a given lam (float or cp.Parameter) and the numeric LMIs."""
     verts, _ = _as_vertices(dict(A=A, B1=B1, B2=B2, C3=C3, D31=D31, D32=D32))
-    spec = {"A": ("n", "n"), "B1": ("n", "nu"), "B2": ("n", "nw"), "C3": ("nz", "n"), "D31": ("nz", "nw"), "D32": ("nz", "nu")}
+    spec = {
+        "A": ("n", "n"),
+        "B1": ("n", "nu"),
+        "B2": ("n", "nw"),
+        "C3": ("nz", "n"),
+        "D31": ("nz", "nw"),
+        "D32": ("nz", "nu"),
+    }
     dims = _check_dims(verts, spec)
 
     def build_with(lam):
@@ -941,8 +1053,15 @@ def _l1_setup(A, B1, B2, C3, D31, D32, margin: float):
             zeta = cp.Variable(nonneg=True)
             mu = cp.Variable(nonneg=True)
             cons = [mu >= margin]
-            cons += [c for v in verts for c in _as_constraints(_blocks_l1(v, X, Y, zeta, mu, lam, cp.bmat), margin)]
+            cons += [
+                c
+                for v in verts
+                for c in _as_constraints(
+                    _blocks_l1(v, X, Y, zeta, mu, lam, cp.bmat), margin
+                )
+            ]
             return cons, zeta, {"zeta": zeta, "mu": mu}
+
         return build
 
     def numeric(v, X, Y, vals):
@@ -952,8 +1071,19 @@ def _l1_setup(A, B1, B2, C3, D31, D32, margin: float):
 
 
 def l1_state_feedback(
-    A, B1, B2, C3, D31, D32, lam: float, *, bound: float | None = None, backoff: float | None = None,
-    margin: float = 1e-7, solver: str = "CLARABEL", solver_options: Mapping[str, Any] | None = None,
+    A,
+    B1,
+    B2,
+    C3,
+    D31,
+    D32,
+    lam: float,
+    *,
+    bound: float | None = None,
+    backoff: float | None = None,
+    margin: float = 1e-7,
+    solver: str = "CLARABEL",
+    solver_options: Mapping[str, Any] | None = None,
 ) -> Synthesis:
     """Peak-to-peak (L1 / star-norm) state feedback for a fixed decay parameter ``lam``.
 
@@ -988,14 +1118,31 @@ def l1_state_feedback(
     opts = _check_solver_options(solver_options)
     lam = _check_rate(lam, "lam")
     verts, dims, build_with, numeric = _l1_setup(A, B1, B2, C3, D31, D32, margin)
-    spec = _Spec("l1", verts, dims, build_with(lam), lambda v, X, Y, vals: numeric(v, X, Y, dict(vals, lam=lam)))
-    res = _synthesize(spec, bound=bound, backoff=backoff, margin=margin, solver=s, solver_options=opts)
+    spec = _Spec(
+        "l1",
+        verts,
+        dims,
+        build_with(lam),
+        lambda v, X, Y, vals: numeric(v, X, Y, dict(vals, lam=lam)),
+    )
+    res = _synthesize(
+        spec, bound=bound, backoff=backoff, margin=margin, solver=s, solver_options=opts
+    )
     res.extra["lam"] = lam
     return res
 
 
 def l1_lambda_sweep(
-    A, B1, B2, C3, D31, D32, lams: Sequence[float], *, margin: float = 1e-7, solver: str = "CLARABEL",
+    A,
+    B1,
+    B2,
+    C3,
+    D31,
+    D32,
+    lams: Sequence[float],
+    *,
+    margin: float = 1e-7,
+    solver: str = "CLARABEL",
     solver_options: Mapping[str, Any] | None = None,
 ) -> tuple[Synthesis, ...]:
     """Peak-to-peak state feedback for each decay rate in ``lams``, from one parametrized problem.
@@ -1053,13 +1200,26 @@ def l1_lambda_sweep(
     values = _check_values(lams, "lams", _check_rate)
     verts, dims, build_with, numeric = _l1_setup(A, B1, B2, C3, D31, D32, margin)
     lam = cp.Parameter(nonneg=True, name="lam")
-    results = _sweep(_Spec("l1", verts, dims, build_with(lam), numeric), lam, values, _identity, "lam",
-                     margin=margin, solver=s, solver_options=opts)
+    results = _sweep(
+        _Spec("l1", verts, dims, build_with(lam), numeric),
+        lam,
+        values,
+        _identity,
+        "lam",
+        margin=margin,
+        solver=s,
+        solver_options=opts,
+    )
     return results
 
 
-def lyapunov_stability(A, *, margin: float = 1e-7, solver: str = "CLARABEL",
-                       solver_options: Mapping[str, Any] | None = None) -> StabilityCertificate:
+def lyapunov_stability(
+    A,
+    *,
+    margin: float = 1e-7,
+    solver: str = "CLARABEL",
+    solver_options: Mapping[str, Any] | None = None,
+) -> StabilityCertificate:
     """Search for a (common) quadratic Lyapunov function: ``P > 0``, ``A_i' P + P A_i < 0``.
 
     The inequalities are homogeneous in P, so they are imposed in the
@@ -1115,30 +1275,48 @@ def lyapunov_stability(A, *, margin: float = 1e-7, solver: str = "CLARABEL",
                 f"Lyapunov stability test: solver {s} reports infeasible (status {prob.status!r}) but A is Hurwitz "
                 f"(max Re eig = {max_re:.3g}); the problem is badly scaled"
             )
-        reason = (
-            f"no P exists (solver status {prob.status!r}): "
-            + (f"A has an eigenvalue with Re = {max_re:.3g} >= 0, and A'P + PA < 0 with P > 0 would force every "
-               "Re(eig) < 0" if L == 1 else "no common quadratic Lyapunov function for all the matrices")
+        reason = f"no P exists (solver status {prob.status!r}): " + (
+            f"A has an eigenvalue with Re = {max_re:.3g} >= 0, and A'P + PA < 0 with P > 0 would force every "
+            "Re(eig) < 0"
+            if L == 1
+            else "no common quadratic Lyapunov function for all the matrices"
         )
         return StabilityCertificate(False, None, prob.status, reason, max_re)
     if prob.status != cp.OPTIMAL:
-        raise LMIError(f"Lyapunov stability test: solver {s} returned status {prob.status!r}")
+        raise LMIError(
+            f"Lyapunov stability test: solver {s} returned status {prob.status!r}"
+        )
     Pv = _sym(np.asarray(P.value))
     worst = _worst_eig([(Pv, +1)] + [(v["A"].T @ Pv + Pv @ v["A"], -1) for v in verts])
     if not worst < 0:
-        raise VerificationError(f"Lyapunov stability test: returned P fails the check (worst eigenvalue {worst:.3g})")
-    return StabilityCertificate(True, Pv, prob.status, "P > 0 with A'P + PA < 0 found and verified", max_re)
+        raise VerificationError(
+            f"Lyapunov stability test: returned P fails the check (worst eigenvalue {worst:.3g})"
+        )
+    return StabilityCertificate(
+        True, Pv, prob.status, "P > 0 with A'P + PA < 0 found and verified", max_re
+    )
 
 
 # ---------------------------------------------------------------------------
 # multi-objective and LMI regions
 # ---------------------------------------------------------------------------
 
+
 def _mixed_setup(A, B1, B2, C1, D11, D12, C2, D22, margin: float):
     """Vertices, dimensions, a builder for a given objective and the numeric LMIs of the common-(X, Y) design."""
-    verts, _ = _as_vertices(dict(A=A, B1=B1, B2=B2, C1=C1, D11=D11, D12=D12, C2=C2, D22=D22))
-    spec = {"A": ("n", "n"), "B1": ("n", "nu"), "B2": ("n", "nw"), "C1": ("nz", "n"), "D11": ("nz", "nw"),
-            "D12": ("nz", "nu"), "C2": ("nz2", "n"), "D22": ("nz2", "nu")}
+    verts, _ = _as_vertices(
+        dict(A=A, B1=B1, B2=B2, C1=C1, D11=D11, D12=D12, C2=C2, D22=D22)
+    )
+    spec = {
+        "A": ("n", "n"),
+        "B1": ("n", "nu"),
+        "B2": ("n", "nw"),
+        "C1": ("nz", "n"),
+        "D11": ("nz", "nw"),
+        "D12": ("nz", "nu"),
+        "C2": ("nz2", "n"),
+        "D22": ("nz2", "nu"),
+    }
     dims = _check_dims(verts, spec)
 
     def both(v, X, Y, g, Q, bmat):
@@ -1146,10 +1324,15 @@ def _mixed_setup(A, B1, B2, C1, D11, D12, C2, D22, margin: float):
 
     def build_with(*, weights=None, eta_cap=None):
         """Scalarised ``(a gamma + b eta) / (a + b)`` or epsilon-constrained ``min gamma, eta <= eta_cap``."""
+
         def build(X, Y):
             g, eta = cp.Variable(nonneg=True), cp.Variable(nonneg=True)
             Q = cp.Variable((dims["nz2"], dims["nz2"]), symmetric=True)
-            cons = [c for v in verts for c in _as_constraints(both(v, X, Y, g, Q, cp.bmat), margin)]
+            cons = [
+                c
+                for v in verts
+                for c in _as_constraints(both(v, X, Y, g, Q, cp.bmat), margin)
+            ]
             cons.append(cp.trace(Q) <= eta)
             if eta_cap is not None:
                 cons.append(eta <= eta_cap)
@@ -1158,6 +1341,7 @@ def _mixed_setup(A, B1, B2, C1, D11, D12, C2, D22, margin: float):
                 a, b = weights
                 objective = (a * g + b * eta) / (a + b)
             return cons, objective, {"gamma": g, "eta": eta, "Q": Q}
+
         return build
 
     def numeric(v, X, Y, vals):
@@ -1170,15 +1354,30 @@ def _mixed_result(res: Synthesis) -> Synthesis:
     """Check ``trace Q <= eta`` and report gamma as ``norm``, ``sqrt(eta)`` as ``extra["h2"]``."""
     Q = _sym(res.extra["Q"])
     if not np.trace(Q) <= res.extra["eta"] * (1 + 1e-7) + 1e-12:
-        raise VerificationError("mixed synthesis: trace Q exceeds its bound eta", status=res.status,
-                                value=float(res.extra["gamma"]), worst_lmi_eig=res.worst_lmi_eig)
+        raise VerificationError(
+            "mixed synthesis: trace Q exceeds its bound eta",
+            status=res.status,
+            value=float(res.extra["gamma"]),
+            worst_lmi_eig=res.worst_lmi_eig,
+        )
     extra = dict(res.extra, h2=float(np.sqrt(res.extra["eta"])))
     return dataclasses.replace(res, norm=float(res.extra["gamma"]), extra=extra)
 
 
 def mixed_hinf_h2_state_feedback(
-    A, B1, B2, C1, D11, D12, C2, D22, *, weights: tuple[float, float] | None = None,
-    h2_bound: float | None = None, margin: float = 1e-7, solver: str = "CLARABEL",
+    A,
+    B1,
+    B2,
+    C1,
+    D11,
+    D12,
+    C2,
+    D22,
+    *,
+    weights: tuple[float, float] | None = None,
+    h2_bound: float | None = None,
+    margin: float = 1e-7,
+    solver: str = "CLARABEL",
     solver_options: Mapping[str, Any] | None = None,
 ) -> Synthesis:
     """Mixed H-infinity/H2 state feedback with one common Lyapunov matrix (X, Y shared).
@@ -1214,21 +1413,48 @@ def mixed_hinf_h2_state_feedback(
         try:
             a, b = (float(v) for v in weights)
         except (TypeError, ValueError):
-            raise ValueError(f"weights must be a pair (a, b) of positive numbers; got {weights!r}") from None
+            raise ValueError(
+                f"weights must be a pair (a, b) of positive numbers; got {weights!r}"
+            ) from None
         if not (np.isfinite(a) and np.isfinite(b) and a > 0 and b > 0):
-            raise ValueError(f"weights must be a pair (a, b) of positive numbers; got {weights!r}")
+            raise ValueError(
+                f"weights must be a pair (a, b) of positive numbers; got {weights!r}"
+            )
     if h2_bound is not None:
         h2_bound = _positive(h2_bound, "h2_bound")
-    verts, dims, build_with, numeric = _mixed_setup(A, B1, B2, C1, D11, D12, C2, D22, margin)
-    build = build_with(eta_cap=h2_bound**2) if h2_bound is not None else build_with(weights=(a, b))
-    res = _synthesize(_Spec("mixed", verts, dims, build, numeric),
-                      bound=None, backoff=None, margin=margin, solver=s, solver_options=opts)
+    verts, dims, build_with, numeric = _mixed_setup(
+        A, B1, B2, C1, D11, D12, C2, D22, margin
+    )
+    build = (
+        build_with(eta_cap=h2_bound**2)
+        if h2_bound is not None
+        else build_with(weights=(a, b))
+    )
+    res = _synthesize(
+        _Spec("mixed", verts, dims, build, numeric),
+        bound=None,
+        backoff=None,
+        margin=margin,
+        solver=s,
+        solver_options=opts,
+    )
     return _mixed_result(res)
 
 
 def mixed_hinf_h2_sweep(
-    A, B1, B2, C1, D11, D12, C2, D22, h2_bounds: Sequence[float], *, margin: float = 1e-7,
-    solver: str = "CLARABEL", solver_options: Mapping[str, Any] | None = None,
+    A,
+    B1,
+    B2,
+    C1,
+    D11,
+    D12,
+    C2,
+    D22,
+    h2_bounds: Sequence[float],
+    *,
+    margin: float = 1e-7,
+    solver: str = "CLARABEL",
+    solver_options: Mapping[str, Any] | None = None,
 ) -> tuple[Synthesis, ...]:
     """The epsilon-constrained mixed design for each H2 bound: points of the Pareto front of the bounds.
 
@@ -1266,10 +1492,20 @@ def mixed_hinf_h2_sweep(
     s = _check_options(margin, solver, None, None)
     opts = _check_solver_options(solver_options)
     values = _check_values(h2_bounds, "h2_bounds", _positive)
-    verts, dims, build_with, numeric = _mixed_setup(A, B1, B2, C1, D11, D12, C2, D22, margin)
+    verts, dims, build_with, numeric = _mixed_setup(
+        A, B1, B2, C1, D11, D12, C2, D22, margin
+    )
     eta_cap = cp.Parameter(nonneg=True, name="eta_cap")
-    results = _sweep(_Spec("mixed", verts, dims, build_with(eta_cap=eta_cap), numeric), eta_cap, values,
-                     lambda b: b**2, "h2_bound", margin=margin, solver=s, solver_options=opts)
+    results = _sweep(
+        _Spec("mixed", verts, dims, build_with(eta_cap=eta_cap), numeric),
+        eta_cap,
+        values,
+        lambda b: b**2,
+        "h2_bound",
+        margin=margin,
+        solver=s,
+        solver_options=opts,
+    )
     return tuple(_mixed_result(r) for r in results)
 
 
@@ -1284,7 +1520,9 @@ def region_disk(r: float, q: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """LMI region |s + q| < r (disk centred at -q) as (L, M), scaled by 1/r for the solver."""
     if not (np.isfinite(r) and r > 0 and np.isfinite(q)):
         raise ValueError(f"r must be positive and q finite; got r={r!r}, q={q!r}")
-    return np.array([[-1.0, q / r], [q / r, -1.0]]), np.array([[0.0, 1.0 / r], [0.0, 0.0]])
+    return np.array([[-1.0, q / r], [q / r, -1.0]]), np.array(
+        [[0.0, 1.0 / r], [0.0, 0.0]]
+    )
 
 
 def region_cone(theta: float) -> tuple[np.ndarray, np.ndarray]:
@@ -1295,7 +1533,9 @@ def region_cone(theta: float) -> tuple[np.ndarray, np.ndarray]:
     return np.zeros((2, 2)), np.array([[sn, cs], [-cs, sn]])
 
 
-def region_contains(region: tuple[np.ndarray, np.ndarray], eigenvalues: Any) -> np.ndarray:
+def region_contains(
+    region: tuple[np.ndarray, np.ndarray], eigenvalues: Any
+) -> np.ndarray:
     """Which eigenvalues lie in the LMI region: ``f(s) = L + s M + conj(s) M' < 0`` (numpy, no solver)."""
     L, M = (np.asarray(m, dtype=float) for m in region)
     lam = np.atleast_1d(np.asarray(eigenvalues, dtype=complex))
@@ -1308,12 +1548,26 @@ def region_contains(region: tuple[np.ndarray, np.ndarray], eigenvalues: Any) -> 
 
 def _region_block(L: np.ndarray, M: np.ndarray, X, N, bmat):
     k = L.shape[0]
-    return bmat([[L[i, j] * X + M[i, j] * N + M[j, i] * N.T for j in range(k)] for i in range(k)])
+    return bmat(
+        [
+            [L[i, j] * X + M[i, j] * N + M[j, i] * N.T for j in range(k)]
+            for i in range(k)
+        ]
+    )
 
 
 def hinf_region_state_feedback(
-    A, B1, B2, C1, D11, D12, *, regions: Sequence[tuple[np.ndarray, np.ndarray]],
-    margin: float = 1e-7, solver: str = "CLARABEL", solver_options: Mapping[str, Any] | None = None,
+    A,
+    B1,
+    B2,
+    C1,
+    D11,
+    D12,
+    *,
+    regions: Sequence[tuple[np.ndarray, np.ndarray]],
+    margin: float = 1e-7,
+    solver: str = "CLARABEL",
+    solver_options: Mapping[str, Any] | None = None,
 ) -> Synthesis:
     """H-infinity state feedback with the closed-loop poles confined to LMI regions.
 
@@ -1335,31 +1589,67 @@ def hinf_region_state_feedback(
         try:
             L, M = (as_finite_array(f"regions[{i}]", m) for m in reg)
         except (TypeError, ValueError) as exc:
-            raise ValueError(f"regions[{i}] must be a pair (L, M) of square matrices: {exc}") from None
-        if L.ndim != 2 or L.shape[0] != L.shape[1] or M.shape != L.shape or not np.allclose(L, L.T):
-            raise DimensionError(f"regions[{i}]: L must be symmetric and M of its shape; got {L.shape}, {M.shape}")
+            raise ValueError(
+                f"regions[{i}] must be a pair (L, M) of square matrices: {exc}"
+            ) from None
+        if (
+            L.ndim != 2
+            or L.shape[0] != L.shape[1]
+            or M.shape != L.shape
+            or not np.allclose(L, L.T)
+        ):
+            raise DimensionError(
+                f"regions[{i}]: L must be symmetric and M of its shape; got {L.shape}, {M.shape}"
+            )
         regs.append((L, M))
     if not regs:
-        raise ValueError("regions must name at least one region (else use hinf_state_feedback)")
+        raise ValueError(
+            "regions must name at least one region (else use hinf_state_feedback)"
+        )
     verts, _ = _as_vertices(dict(A=A, B1=B1, B2=B2, C1=C1, D11=D11, D12=D12))
-    spec = {"A": ("n", "n"), "B1": ("n", "nu"), "B2": ("n", "nw"), "C1": ("nz", "n"), "D11": ("nz", "nw"), "D12": ("nz", "nu")}
+    spec = {
+        "A": ("n", "n"),
+        "B1": ("n", "nu"),
+        "B2": ("n", "nw"),
+        "C1": ("nz", "n"),
+        "D11": ("nz", "nw"),
+        "D12": ("nz", "nu"),
+    }
     dims = _check_dims(verts, spec)
 
     def blocks(v, X, Y, g, bmat):
         N = v["A"] @ X + v["B1"] @ Y
-        return _blocks_hinf(v, X, Y, g, bmat) + [(_region_block(L, M, X, N, bmat), -1) for L, M in regs]
+        return _blocks_hinf(v, X, Y, g, bmat) + [
+            (_region_block(L, M, X, N, bmat), -1) for L, M in regs
+        ]
 
     def build(X, Y):
         g = cp.Variable(nonneg=True)
-        cons = [c for v in verts for c in _as_constraints(blocks(v, X, Y, g, cp.bmat), margin)]
+        cons = [
+            c
+            for v in verts
+            for c in _as_constraints(blocks(v, X, Y, g, cp.bmat), margin)
+        ]
         return cons, g, {"gamma": g}
 
     def numeric(v, X, Y, vals):
         return blocks(v, X, Y, vals["gamma"], np.block)
 
-    res = _synthesize(_Spec("hinf", verts, dims, build, numeric),
-                      bound=None, backoff=None, margin=margin, solver=s, solver_options=opts)
-    inside = [bool(region_contains(r, p).all()) for r in regs for p in res.closed_loop_poles]
+    res = _synthesize(
+        _Spec("hinf", verts, dims, build, numeric),
+        bound=None,
+        backoff=None,
+        margin=margin,
+        solver=s,
+        solver_options=opts,
+    )
+    inside = [
+        bool(region_contains(r, p).all()) for r in regs for p in res.closed_loop_poles
+    ]
     if not all(inside):
-        raise VerificationError("H-infinity region synthesis: a closed-loop pole lies outside a region")
-    return dataclasses.replace(res, extra=dict(res.extra, in_regions=True, regions=len(regs)))
+        raise VerificationError(
+            "H-infinity region synthesis: a closed-loop pole lies outside a region"
+        )
+    return dataclasses.replace(
+        res, extra=dict(res.extra, in_regions=True, regions=len(regs))
+    )

@@ -1,5 +1,7 @@
 # ruff: noqa: E501, B904, F401, UP
-"""The LMI routines of helpers.lmi before issue 16 (commit b3b537c), kept for `make bench` only: the before-and-after success rates. Not part of the book; do not import elsewhere.
+"""The LMI routines of helpers.lmi before issue 16 (commit b3b537c), kept for `make
+bench` only: the before-and-after success rates. Not part of the book; do not import
+elsewhere.
 
 Notation of the quadcopter report::
 
@@ -245,7 +247,8 @@ class StabilityCertificate:
     stable : bool
         True when a certificate P was found (and verified).
     P : ndarray or None
-        ``P = P' > 0`` with ``A_i' P + P A_i < 0`` for every vertex; None if none exists.
+        ``P = P' > 0`` with ``A_i' P + P A_i < 0`` for every vertex; None if none
+        exists.
     status : str
         cvxpy status.
     reason : str
@@ -288,7 +291,8 @@ def _as_vertices(args: Mapping[str, Any]) -> tuple[list[dict[str, np.ndarray]], 
                 first_list = (name, len(val))
             elif len(val) != first_list[1]:
                 raise ValueError(
-                    f"vertex lists must have one length; {name} has {len(val)} vertices, "
+                    f"vertex lists must have one length; {name} has {len(val)} "
+                    f"vertices, "
                     f"{first_list[0]} has {first_list[1]}"
                 )
         else:
@@ -303,7 +307,8 @@ def _as_vertices(args: Mapping[str, Any]) -> tuple[list[dict[str, np.ndarray]], 
 def _check_dims(
     verts: list[dict[str, np.ndarray]], spec: Mapping[str, tuple[str, str]]
 ) -> dict[str, int]:
-    """Check every matrix against symbolic dimensions; A fixes n, the others fix the rest."""
+    """Check every matrix against symbolic dimensions; A fixes n, the others fix the
+    rest."""
     dims: dict[str, int] = {}
     origin: dict[str, str] = {}
     L = len(verts)
@@ -322,7 +327,8 @@ def _check_dims(
                     dims[sym], origin[sym] = size, f"{name}{tag}"
                 elif dims[sym] != size:
                     raise DimensionError(
-                        f"{name}{tag} must have shape ({dims.get(r, r)}, {dims.get(c, c)}) "
+                        f"{name}{tag} must have shape ({dims.get(r, r)}, "
+                        f"{dims.get(c, c)}) "
                         f"({sym} = {dims[sym]} from {origin[sym]}); got {M.shape}"
                     )
     for sym, size in dims.items():
@@ -419,7 +425,8 @@ def _as_constraints(blocks, margin):
 
 
 def _worst_eig(blocks) -> float:
-    """Largest of max eig(sign * -M) over blocks: < 0 iff every block is strictly definite as required."""
+    """Largest of max eig(sign * -M) over blocks: < 0 iff every block is strictly
+    definite as required."""
     worst = -np.inf
     for M, sign in blocks:
         ev = np.linalg.eigvalsh(_sym(np.asarray(M, float)))
@@ -428,12 +435,14 @@ def _worst_eig(blocks) -> float:
 
 
 def _check_solver_options(solver_options: Mapping[str, Any] | None) -> dict[str, Any]:
-    """Options handed to ``problem.solve``; the solver itself rejects unknown names (see :func:`_solve`)."""
+    """Options handed to ``problem.solve``; the solver itself rejects unknown names (see
+    :func:`_solve`)."""
     if solver_options is None:
         return {}
     if not isinstance(solver_options, Mapping):
         raise ValueError(
-            f"solver_options must be a mapping of option names to values; got {solver_options!r}"
+            f"solver_options must be a mapping of option names to values; got "
+            f"{solver_options!r}"
         )
     opts = dict(solver_options)
     for key in opts:
@@ -461,14 +470,17 @@ def _solve(
         ) from None
     except cp.error.SolverError as exc:
         raise LMIError(
-            f"{what}: solver {solver} failed without a status ({exc}); the problem may be "
+            f"{what}: solver {solver} failed without a status ({exc}); the problem may "
+            f"be "
             "badly scaled or infeasible"
         ) from None
     dt = time.perf_counter() - t0
     if prob.status in (cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE):
         raise InfeasibleError(
-            f"{what}: the LMIs are infeasible (solver {solver} status {prob.status!r}); "
-            "is (A, B1) stabilisable at every vertex, and is the requested bound achievable?",
+            f"{what}: the LMIs are infeasible (solver {solver} status "
+            f"{prob.status!r}); "
+            "is (A, B1) stabilisable at every vertex, and is the requested bound "
+            "achievable?",
             status=prob.status,
         )
     if prob.status != cp.OPTIMAL:
@@ -480,7 +492,8 @@ def _solve(
 
 
 def _check_stabilizable(verts: list[dict[str, np.ndarray]], what: str) -> None:
-    """PBH test: raise InfeasibleError if some vertex has an uncontrollable mode with Re >= 0.
+    """PBH test: raise InfeasibleError if some vertex has an uncontrollable mode with Re
+    >= 0.
 
     No state feedback can move such a mode, so every synthesis LMI is
     infeasible; checking first gives a precise message (interior-point
@@ -499,8 +512,10 @@ def _check_stabilizable(verts: list[dict[str, np.ndarray]], what: str) -> None:
             if smin < 1e-9 * scale:
                 tag = f" at vertex {i}" if len(verts) > 1 else ""
                 raise InfeasibleError(
-                    f"{what}: (A, B1) is not stabilisable{tag}: the mode with eigenvalue {lam:.4g} is "
-                    f"uncontrollable (PBH test, status 'infeasible' without calling the solver)"
+                    f"{what}: (A, B1) is not stabilisable{tag}: the mode with "
+                    f"eigenvalue {lam:.4g} is "
+                    f"uncontrollable (PBH test, status 'infeasible' without calling "
+                    f"the solver)"
                 )
 
 
@@ -528,7 +543,8 @@ class _Clock:
 
 @dataclass
 class _Program:
-    """One cvxpy problem of a synthesis, with the handles needed to read its solution."""
+    """One cvxpy problem of a synthesis, with the handles needed to read its
+    solution."""
 
     prob: cp.Problem
     X: Any
@@ -543,9 +559,12 @@ def _identity(x: float) -> float:
 
 @dataclass(frozen=True)
 class _Spec:
-    """What one synthesis solves: its kind, the vertices, the dimensions, the cvxpy builder
-    ``build(X, Y) -> (constraints, level, aux)``, the same LMIs in numpy ``numeric(v, X, Y, values)``,
-    and the maps between the solver's level and the reported norm (e.g. trace Q and sqrt)."""
+    """What one synthesis solves: its kind, the vertices, the dimensions, the cvxpy
+    builder
+    ``build(X, Y) -> (constraints, level, aux)``, the same LMIs in numpy ``numeric(v, X,
+    Y, values)``,
+    and the maps between the solver's level and the reported norm (e.g. trace Q and
+    sqrt)."""
 
     kind: str
     verts: list[dict[str, np.ndarray]]
@@ -600,7 +619,8 @@ def _run(
     clock: _Clock,
     level_to_norm: Callable[[float], float],
 ) -> tuple[np.ndarray, np.ndarray, float, dict[str, Any], float]:
-    """Solve ``prog`` (status-gated) and read X, Y, the level and the auxiliary values."""
+    """Solve ``prog`` (status-gated) and read X, Y, the level and the auxiliary
+    values."""
     prob = prog.prob
     stats_before = (
         prob.solver_stats
@@ -651,7 +671,8 @@ def _certify(
     value: float,
     clock: _Clock,
 ) -> tuple[np.ndarray, np.ndarray, float, tuple[np.ndarray, ...]]:
-    """The independent check (numpy only): strict LMIs, K = Y X^{-1}, Hurwitz at every vertex."""
+    """The independent check (numpy only): strict LMIs, K = Y X^{-1}, Hurwitz at every
+    vertex."""
     t0 = time.perf_counter()
     try:
         X = _sym(X)
@@ -660,7 +681,8 @@ def _certify(
         worst = _worst_eig(blocks)
         if not worst < 0:
             raise VerificationError(
-                f"{what}: the returned (X, Y) do not satisfy the LMIs strictly (worst eigenvalue {worst:.3g} >= 0; "
+                f"{what}: the returned (X, Y) do not satisfy the LMIs strictly (worst "
+                f"eigenvalue {worst:.3g} >= 0; "
                 f"margin {margin:g}); rescale the problem or raise margin",
                 status=cp.OPTIMAL,
                 value=value,
@@ -679,7 +701,8 @@ def _certify(
         worst_re = max(float(p.real.max()) for p in poles)
         if not worst_re < 0:
             raise VerificationError(
-                f"{what}: A + B1 K is not Hurwitz at every vertex (max Re = {worst_re:.3g})",
+                f"{what}: A + B1 K is not Hurwitz at every vertex (max Re = "
+                f"{worst_re:.3g})",
                 status=cp.OPTIMAL,
                 value=value,
                 worst_lmi_eig=worst,
@@ -698,7 +721,8 @@ def _synthesize(
     solver: str,
     solver_options: Mapping[str, Any],
 ) -> Synthesis:
-    """Solve once (twice with a back-off), verify, and return the result with its timings."""
+    """Solve once (twice with a back-off), verify, and return the result with its
+    timings."""
     kind, verts, dims, build, numeric = (
         spec.kind,
         spec.verts,
@@ -851,7 +875,8 @@ def hinf_state_feedback(
     solver: str = "CLARABEL",
     solver_options: Mapping[str, Any] | None = None,
 ) -> Synthesis:
-    """H-infinity state feedback ``u = K x`` minimising the bound gamma on ``||T_{w z_inf}||_inf``.
+    """H-infinity state feedback ``u = K x`` minimising the bound gamma on ``||T_{w
+    z_inf}||_inf``.
 
     Parameters
     ----------
@@ -874,7 +899,8 @@ def hinf_state_feedback(
     solver_options : mapping, optional
         Keyword arguments for ``problem.solve``, i.e. the solver's settings, e.g.
         ``{"eps_abs": 1e-9, "eps_rel": 1e-9, "time_limit_secs": 10}`` for SCS or
-        ``{"time_limit": 10}`` for Clarabel. A name the solver does not know is a ValueError.
+        ``{"time_limit": 10}`` for Clarabel. A name the solver does not know is a
+        ValueError.
 
     Returns
     -------
@@ -1008,7 +1034,8 @@ def h2_state_feedback(
 
 
 def _positive(value: Any, name: str, note: str = "") -> float:
-    """``float(value)``, which must be positive and finite; the error names the argument."""
+    """``float(value)``, which must be positive and finite; the error names the
+    argument."""
     try:
         v = float(value)
     except (TypeError, ValueError):
@@ -1027,7 +1054,8 @@ def _check_rate(lam: Any, name: str) -> float:
 def _check_values(
     values: Any, name: str, check: Callable[[Any, str], float]
 ) -> list[float]:
-    """A non-empty 1-D sequence of sweep values, each checked by ``check(value, name[i])``."""
+    """A non-empty 1-D sequence of sweep values, each checked by ``check(value,
+    name[i])``."""
     if isinstance(values, (str, bytes)) or np.ndim(values) != 1 or len(values) == 0:
         raise ValueError(
             f"{name} must be a non-empty 1-D sequence of numbers; got {values!r}"
@@ -1036,7 +1064,8 @@ def _check_values(
 
 
 def _l1_setup(A, B1, B2, C3, D31, D32, margin: float):
-    """Vertices, dimensions, a builder for a given lam (float or cp.Parameter) and the numeric LMIs."""
+    """Vertices, dimensions, a builder for a given lam (float or cp.Parameter) and the
+    numeric LMIs."""
     verts, _ = _as_vertices(dict(A=A, B1=B1, B2=B2, C3=C3, D31=D31, D32=D32))
     spec = {
         "A": ("n", "n"),
@@ -1145,7 +1174,8 @@ def l1_lambda_sweep(
     solver: str = "CLARABEL",
     solver_options: Mapping[str, Any] | None = None,
 ) -> tuple[Synthesis, ...]:
-    """Peak-to-peak state feedback for each decay rate in ``lams``, from one parametrized problem.
+    """Peak-to-peak state feedback for each decay rate in ``lams``, from one
+    parametrized problem.
 
     Result ``i`` is the design of ``l1_state_feedback(..., lams[i])``, with
     the same LMIs and the same independent check, equal to it to solver
@@ -1175,14 +1205,17 @@ def l1_lambda_sweep(
     Raises
     ------
     ValueError
-        Bad matrices or options, or ``lams`` empty, not 1-D, or with an entry that is not positive and finite.
+        Bad matrices or options, or ``lams`` empty, not 1-D, or with an entry that is
+        not positive and finite.
     InfeasibleError, LMIError, VerificationError
-        As in :func:`l1_state_feedback`, at the first lambda that fails (the message names it).
+        As in :func:`l1_state_feedback`, at the first lambda that fails (the message
+        names it).
 
     References
     ----------
     Scherer, Gahinet & Chilali (1997), §III-C; A. Agrawal, B. Amos, S. Barratt, S. Boyd,
-    S. Diamond and J. Z. Kolter, "Differentiable convex optimization layers", *NeurIPS* 2019, §4 (DPP).
+    S. Diamond and J. Z. Kolter, "Differentiable convex optimization layers", *NeurIPS*
+    2019, §4 (DPP).
 
     Examples
     --------
@@ -1192,7 +1225,8 @@ def l1_lambda_sweep(
     >>> sweep = l1_lambda_sweep(A, B, B, C, np.zeros((2, 1)), D, [0.5, 1.0, 2.0])
     >>> [s.extra["lam"] for s in sweep]
     [0.5, 1.0, 2.0]
-    >>> bool(abs(sweep[1].norm - l1_state_feedback(A, B, B, C, np.zeros((2, 1)), D, 1.0).norm) < 1e-6)
+    >>> bool(abs(sweep[1].norm - l1_state_feedback(A, B, B, C, np.zeros((2, 1)), D,
+    1.0).norm) < 1e-6)
     True
     """
     s = _check_options(margin, solver, None, None)
@@ -1220,7 +1254,8 @@ def lyapunov_stability(
     solver: str = "CLARABEL",
     solver_options: Mapping[str, Any] | None = None,
 ) -> StabilityCertificate:
-    """Search for a (common) quadratic Lyapunov function: ``P > 0``, ``A_i' P + P A_i < 0``.
+    """Search for a (common) quadratic Lyapunov function: ``P > 0``, ``A_i' P + P A_i <
+    0``.
 
     The inequalities are homogeneous in P, so they are imposed in the
     normalised form ``P >= I``, ``A_i' P + P A_i <= -I`` (any strict solution can
@@ -1232,7 +1267,8 @@ def lyapunov_stability(
     ----------
     A : array_like, shape (n, n), or a list of such matrices
     margin : float, optional
-        Kept for symmetry with the syntheses; the normalisation already makes the inequalities strict.
+        Kept for symmetry with the syntheses; the normalisation already makes the
+        inequalities strict.
     solver : {"CLARABEL", "SCS"}, optional
     solver_options : mapping, optional
         As in :func:`hinf_state_feedback`.
@@ -1240,14 +1276,16 @@ def lyapunov_stability(
     Returns
     -------
     StabilityCertificate
-        ``stable`` and ``P`` when found; otherwise ``stable=False``, ``P=None`` and a reason.
+        ``stable`` and ``P`` when found; otherwise ``stable=False``, ``P=None`` and a
+        reason.
 
     Raises
     ------
     ValueError
         Bad shapes or non-finite entries.
     VerificationError
-        The solver's answer contradicts the eigenvalues (single matrix) or fails the check.
+        The solver's answer contradicts the eigenvalues (single matrix) or fails the
+        check.
 
     References
     ----------
@@ -1272,11 +1310,13 @@ def lyapunov_stability(
     if prob.status in (cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE):
         if L == 1 and max_re < -1e-6:
             raise VerificationError(
-                f"Lyapunov stability test: solver {s} reports infeasible (status {prob.status!r}) but A is Hurwitz "
+                f"Lyapunov stability test: solver {s} reports infeasible (status "
+                f"{prob.status!r}) but A is Hurwitz "
                 f"(max Re eig = {max_re:.3g}); the problem is badly scaled"
             )
         reason = f"no P exists (solver status {prob.status!r}): " + (
-            f"A has an eigenvalue with Re = {max_re:.3g} >= 0, and A'P + PA < 0 with P > 0 would force every "
+            f"A has an eigenvalue with Re = {max_re:.3g} >= 0, and A'P + PA < 0 with P "
+            f"> 0 would force every "
             "Re(eig) < 0"
             if L == 1
             else "no common quadratic Lyapunov function for all the matrices"
@@ -1290,7 +1330,8 @@ def lyapunov_stability(
     worst = _worst_eig([(Pv, +1)] + [(v["A"].T @ Pv + Pv @ v["A"], -1) for v in verts])
     if not worst < 0:
         raise VerificationError(
-            f"Lyapunov stability test: returned P fails the check (worst eigenvalue {worst:.3g})"
+            f"Lyapunov stability test: returned P fails the check (worst eigenvalue "
+            f"{worst:.3g})"
         )
     return StabilityCertificate(
         True, Pv, prob.status, "P > 0 with A'P + PA < 0 found and verified", max_re
@@ -1303,7 +1344,8 @@ def lyapunov_stability(
 
 
 def _mixed_setup(A, B1, B2, C1, D11, D12, C2, D22, margin: float):
-    """Vertices, dimensions, a builder for a given objective and the numeric LMIs of the common-(X, Y) design."""
+    """Vertices, dimensions, a builder for a given objective and the numeric LMIs of the
+    common-(X, Y) design."""
     verts, _ = _as_vertices(
         dict(A=A, B1=B1, B2=B2, C1=C1, D11=D11, D12=D12, C2=C2, D22=D22)
     )
@@ -1323,7 +1365,8 @@ def _mixed_setup(A, B1, B2, C1, D11, D12, C2, D22, margin: float):
         return _blocks_hinf(v, X, Y, g, bmat) + _blocks_h2(v, X, Y, Q, bmat)
 
     def build_with(*, weights=None, eta_cap=None):
-        """Scalarised ``(a gamma + b eta) / (a + b)`` or epsilon-constrained ``min gamma, eta <= eta_cap``."""
+        """Scalarised ``(a gamma + b eta) / (a + b)`` or epsilon-constrained ``min
+        gamma, eta <= eta_cap``."""
 
         def build(X, Y):
             g, eta = cp.Variable(nonneg=True), cp.Variable(nonneg=True)
@@ -1351,7 +1394,8 @@ def _mixed_setup(A, B1, B2, C1, D11, D12, C2, D22, margin: float):
 
 
 def _mixed_result(res: Synthesis) -> Synthesis:
-    """Check ``trace Q <= eta`` and report gamma as ``norm``, ``sqrt(eta)`` as ``extra["h2"]``."""
+    """Check ``trace Q <= eta`` and report gamma as ``norm``, ``sqrt(eta)`` as
+    ``extra["h2"]``."""
     Q = _sym(res.extra["Q"])
     if not np.trace(Q) <= res.extra["eta"] * (1 + 1e-7) + 1e-12:
         raise VerificationError(
@@ -1398,7 +1442,8 @@ def mixed_hinf_h2_state_feedback(
     Returns
     -------
     Synthesis
-        ``kind="mixed"``, ``norm`` = gamma (H-infinity bound); ``extra["h2"]`` the H2 bound
+        ``kind="mixed"``, ``norm`` = gamma (H-infinity bound); ``extra["h2"]`` the H2
+        bound
         ``sqrt(eta)``, ``extra["Q"]``.
 
     References
@@ -1456,7 +1501,8 @@ def mixed_hinf_h2_sweep(
     solver: str = "CLARABEL",
     solver_options: Mapping[str, Any] | None = None,
 ) -> tuple[Synthesis, ...]:
-    """The epsilon-constrained mixed design for each H2 bound: points of the Pareto front of the bounds.
+    """The epsilon-constrained mixed design for each H2 bound: points of the Pareto
+    front of the bounds.
 
     Result ``i`` is ``mixed_hinf_h2_state_feedback(..., h2_bound=h2_bounds[i])``
     (same LMIs, same checks, equal to solver tolerance), but the problem is
@@ -1475,12 +1521,14 @@ def mixed_hinf_h2_sweep(
     Returns
     -------
     tuple of Synthesis, length m
-        ``norm`` = gamma, ``extra["h2"]`` = ``sqrt(eta)`` and ``extra["h2_bound"]``, for each cap.
+        ``norm`` = gamma, ``extra["h2"]`` = ``sqrt(eta)`` and ``extra["h2_bound"]``, for
+        each cap.
 
     Raises
     ------
     ValueError
-        Bad matrices or options; ``h2_bounds`` empty, not 1-D, or not positive and finite.
+        Bad matrices or options; ``h2_bounds`` empty, not 1-D, or not positive and
+        finite.
     InfeasibleError
         A cap below the H2 optimum (the message names it); LMIError and
         VerificationError as in :func:`mixed_hinf_h2_state_feedback`.
@@ -1510,14 +1558,16 @@ def mixed_hinf_h2_sweep(
 
 
 def region_decay(alpha: float) -> tuple[np.ndarray, np.ndarray]:
-    """LMI region Re(s) < -alpha as (L, M): ``f(s) = 2 alpha + s + conj(s) < 0`` (Chilali & Gahinet 1996)."""
+    """LMI region Re(s) < -alpha as (L, M): ``f(s) = 2 alpha + s + conj(s) < 0``
+    (Chilali & Gahinet 1996)."""
     if not np.isfinite(alpha):
         raise ValueError(f"alpha must be finite; got {alpha!r}")
     return np.array([[2.0 * alpha]]), np.array([[1.0]])
 
 
 def region_disk(r: float, q: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
-    """LMI region |s + q| < r (disk centred at -q) as (L, M), scaled by 1/r for the solver."""
+    """LMI region |s + q| < r (disk centred at -q) as (L, M), scaled by 1/r for the
+    solver."""
     if not (np.isfinite(r) and r > 0 and np.isfinite(q)):
         raise ValueError(f"r must be positive and q finite; got r={r!r}, q={q!r}")
     return np.array([[-1.0, q / r], [q / r, -1.0]]), np.array(
@@ -1526,7 +1576,8 @@ def region_disk(r: float, q: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
 
 
 def region_cone(theta: float) -> tuple[np.ndarray, np.ndarray]:
-    """LMI region |Im s| < -Re(s) tan(theta) (damping ratio above cos theta) as (L, M)."""
+    """LMI region |Im s| < -Re(s) tan(theta) (damping ratio above cos theta) as (L,
+    M)."""
     if not (np.isfinite(theta) and 0 < theta < np.pi / 2):
         raise ValueError(f"theta must be in (0, pi/2); got {theta!r}")
     sn, cs = np.sin(theta), np.cos(theta)
@@ -1536,7 +1587,8 @@ def region_cone(theta: float) -> tuple[np.ndarray, np.ndarray]:
 def region_contains(
     region: tuple[np.ndarray, np.ndarray], eigenvalues: Any
 ) -> np.ndarray:
-    """Which eigenvalues lie in the LMI region: ``f(s) = L + s M + conj(s) M' < 0`` (numpy, no solver)."""
+    """Which eigenvalues lie in the LMI region: ``f(s) = L + s M + conj(s) M' < 0``
+    (numpy, no solver)."""
     L, M = (np.asarray(m, dtype=float) for m in region)
     lam = np.atleast_1d(np.asarray(eigenvalues, dtype=complex))
     out = np.empty(lam.shape, dtype=bool)
@@ -1599,7 +1651,8 @@ def hinf_region_state_feedback(
             or not np.allclose(L, L.T)
         ):
             raise DimensionError(
-                f"regions[{i}]: L must be symmetric and M of its shape; got {L.shape}, {M.shape}"
+                f"regions[{i}]: L must be symmetric and M of its shape; got {L.shape}, "
+                f"{M.shape}"
             )
         regs.append((L, M))
     if not regs:

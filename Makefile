@@ -23,7 +23,7 @@ EXECUTED     := $(NOTEBOOKS:notebooks/%=$(EXECUTED_DIR)/%)
 RUNNER       := book/_ext/executed_notebooks.py
 HELPERS      := $(wildcard helpers/*.py)
 
-.PHONY: all book executed lint test test-unit test-notebooks test-edits test-browser book-and-browser bench lab clean venv
+.PHONY: all book executed lint test test-unit test-notebooks test-edits test-lmi-property test-browser book-and-browser bench lab clean venv
 
 all: test
 
@@ -60,7 +60,7 @@ $(EXECUTED_DIR)/%.ipynb: notebooks/%.ipynb $(HELPERS) $(RUNNER) $(STAMP)
 	@$(BOOK_ENV) $(BIN)/python $(RUNNER) $< $@
 
 test-unit: $(STAMP)
-	$(TEST_ENV) $(BIN)/python -m pytest -m "not browser and not edits" --doctest-modules -n $(JOBS) tests helpers
+	$(TEST_ENV) $(BIN)/python -m pytest -m "not browser and not edits and not lmi_property" --doctest-modules -n $(JOBS) tests helpers
 
 # nbval runs every cell (a cell that raises fails); the plugin keeps the outputs for the book.
 # Last chapter first: the later notebooks are the longer ones, so the two workers end together.
@@ -78,6 +78,10 @@ lint: $(STAMP)
 # run fails on the claim it falsifies): two runs of a chapter per edit, several minutes.
 test-edits: $(STAMP)
 	$(TEST_ENV) $(BIN)/python -m pytest -m edits -n $(JOBS) -p no:cacheprovider tests/test_student_edits.py
+
+# The LMI property test over random plants in random units (issue 16; minutes on 2 cores).
+test-lmi-property: $(STAMP)
+	$(TEST_ENV) $(BIN)/python -m pytest -m lmi_property -n $(JOBS) -p no:cacheprovider tests/test_lmi_property.py
 
 test-browser: $(STAMP)
 	$(BIN)/python -m pytest -p no:cacheprovider -m browser tests

@@ -28,6 +28,10 @@ from problems import (
     hinf_optimum,
 )
 
+# Minutes, not seconds, on 2 cores (failing plants climb the whole ladder): run by
+# `make test-lmi-property`, not by `make test`.
+pytestmark = pytest.mark.lmi_property
+
 SEED = 20260416
 GAP = 1e-4  # relative distance to the Riccati optimum (issue 16)
 DECADES = 4.0  # spread of the random diagonal state and input scalings

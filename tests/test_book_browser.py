@@ -38,9 +38,10 @@ through the DevTools protocol by Playwright (the Python package, with the system
 * **phone** -- the same page resized to 390 px (PHONE): nothing makes the page wider
   than the window, a display equation wider than the column scrolls in its own box
   with a hint; the page-contents button opens the page's sections and choosing one
-  goes there and closes the list; at 800 px both buttons open their list and Escape
-  closes it; at 390 px the navigation button opens the book's contents and choosing
-  the next chapter there opens that chapter (the last check, since it leaves the page).
+  goes there and closes the list; at 800 px (TABLET_PAGES) both buttons open their
+  list and Escape closes it; at 390 px the navigation button opens the book's
+  contents and choosing the next chapter there opens that chapter (the last check,
+  since it leaves the page).
 
 One more test opens the search page and checks that its excerpts show no TeX.
 
@@ -102,6 +103,9 @@ CONCURRENCY = int(os.environ.get("CN_BROWSER_JOBS", "4"))
 PAGE_TIMEOUT = 480.0
 VIEWPORT = {"width": 1280, "height": 1000}  # a laptop: code must fit at this width
 PHONE = {"width": 390, "height": 844}  # a phone (CSS pixels)
+# Pages also checked at 800 px (a tablet, a narrow window): the front page, a chapter
+# with sections, an appendix.
+TABLET_PAGES = ("intro", "notebooks/05-lyapunov-level-sets", "source-notes")
 
 # Text inside these is not what a reader sees as prose: scripts and styles, MathJax's
 # output (its hidden MathML copy included) and code, which may legitimately contain
@@ -768,10 +772,13 @@ async def _phone(page, visit: Visit, target: str | None) -> None:
         contents["closed"] = not await page.evaluate(
             f"document.querySelector('{dialog}').open"
         )
-    # at 800 px: both buttons open their dialog, Escape closes it
-    await page.set_viewport_size({"width": 800, "height": PHONE["height"]})
+    # at 800 px: both buttons open their dialog, Escape closes it (on a few pages:
+    # the buttons and their script are the same on every page, and each resize of a
+    # long page costs a layout of all of it)
     phone["800"] = {}
-    for which in ("primary", "secondary"):
+    if visit.page in TABLET_PAGES:
+        await page.set_viewport_size({"width": 800, "height": PHONE["height"]})
+    for which in ("primary", "secondary") if visit.page in TABLET_PAGES else ():
         opened = await page.evaluate(_OPEN_DIALOG_JS, which)
         if opened.get("open"):
             await page.keyboard.press("Escape")
@@ -781,7 +788,8 @@ async def _phone(page, visit: Visit, target: str | None) -> None:
             )
         phone["800"][which] = opened
     # back at 390 px: open the navigation, choose the next chapter, land there
-    await page.set_viewport_size(PHONE)
+    if visit.page in TABLET_PAGES:
+        await page.set_viewport_size(PHONE)
     phone["nav"] = nav = await page.evaluate(_OPEN_DIALOG_JS, "primary")
     wanted = f"/{target}.html" if target else None
     choice = next(
@@ -1306,6 +1314,7 @@ def test_phone_navigation_opens_and_navigates(built, visits, page):
             f"{page}: choosing a section did not go there and close the list: "
             f"{contents}"
         )
+    assert bool(phone["800"]) == (page in TABLET_PAGES), phone["800"]
     for which, opened in phone["800"].items():
         if which == "secondary" and not opened.get("button"):
             continue  # a page without sections has no page-contents button

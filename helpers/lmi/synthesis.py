@@ -377,8 +377,8 @@ def l1_lambda_sweep(
     >>> sweep = l1_lambda_sweep(A, B, B, C, np.zeros((2, 1)), D, [0.5, 1.0, 2.0])
     >>> [s.extra["lam"] for s in sweep]
     [0.5, 1.0, 2.0]
-    >>> bool(abs(sweep[1].norm - l1_state_feedback(A, B, B, C, np.zeros((2, 1)), D,
-    1.0).norm) < 1e-6)
+    >>> single = l1_state_feedback(A, B, B, C, np.zeros((2, 1)), D, 1.0)
+    >>> bool(abs(sweep[1].norm - single.norm) < 1e-6)
     True
     """
     s = _check_options(margin, solver, None, None)

@@ -22,6 +22,7 @@ RUNNER       := book/_ext/executed_notebooks.py
 HELPERS      := $(wildcard helpers/*.py)
 
 .PHONY: all book executed test test-unit test-notebooks test-browser book-and-browser bench lab clean venv
+.PHONY: pdf test-pdf unit-and-pdf
 
 all: test
 
@@ -46,7 +47,15 @@ book: $(STAMP)
 # on the two cores, the unit tests and [render the book, open every page in headless Chromium].
 # Each part's output is printed in one piece when it ends (--output-sync).
 test: test-notebooks
-	$(MAKE) --no-print-directory -j2 --output-sync=target test-unit book-and-browser
+	$(MAKE) --no-print-directory -j2 --output-sync=target unit-and-pdf book-and-browser
+
+# The PDF is built only where Chromium is (tests/test_pdf.py then skips, or fails under
+# CN_REQUIRE_BROWSER=1 as in .ci/run).
+unit-and-pdf: $(STAMP)
+	$(MAKE) --no-print-directory test-unit
+	@if command -v chromium >/dev/null 2>&1; then $(MAKE) --no-print-directory pdf; \
+	  else echo "chromium not found: the PDF is not built"; fi
+	$(MAKE) --no-print-directory test-pdf
 
 book-and-browser: $(STAMP)
 	$(MAKE) --no-print-directory book
@@ -68,7 +77,19 @@ test-notebooks: $(STAMP)
 	  $(shell printf '%s\n' $(NOTEBOOKS) | sort -r)
 
 test-browser: $(STAMP)
-	$(BIN)/python -m pytest -p no:cacheprovider -m browser tests
+	$(BIN)/python -m pytest -p no:cacheprovider -m "browser and not pdf" tests
+
+# The whole book as one PDF (book/_ext/pdf_book.py): the single-page HTML build, printed
+# by headless Chromium. Its own build directory, so it can run beside `make book`.
+PDF_DIR := book/_build/pdf
+pdf: $(STAMP)
+	$(MAKE) --no-print-directory -j$(JOBS) executed
+	$(BIN)/jupyter-book build --builder singlehtml --warningiserror --keep-going \
+	  --path-output $(PDF_DIR) book
+	$(BIN)/python book/_ext/pdf_book.py $(PDF_DIR)/_build/singlehtml $(PDF_DIR)/control-notebooks.pdf
+
+test-pdf: $(STAMP)
+	$(BIN)/python -m pytest -p no:cacheprovider -m pdf tests
 
 # Benchmarks (not part of `make test`: timings are noisy). One table; BENCH_ARGS=--quick
 # for a short run, --no-clone to skip the fresh-clone timings of make test/book/set-up.

@@ -4,8 +4,9 @@
 # The book must build and be read fully OFFLINE: nothing below may load from a CDN.
 
 title: Control Notebooks
-author: Control Notebooks authors
-copyright: "2026"
+# Licence and authorship (LICENSE, LICENSE-text, CITATION.cff): on every page's footer.
+author: Control Notebooks contributors
+copyright: "2026 Control Notebooks contributors"
 logo: ""
 
 # The notebooks live in ../notebooks (outside this source dir), committed without
@@ -48,7 +49,9 @@ html:
   use_issues_button: false
   use_multitoc_numbering: true
   home_page_in_navbar: true
-  extra_footer: ""
+  extra_footer: >-
+    <p class="cn-licence">Text and figures: <a href="https://creativecommons.org/licenses/by/4.0/">CC BY 4.0</a>.
+    Code: MIT License. Cite with CITATION.cff. Print: <code>make pdf</code>.</p>
   analytics:
     google_analytics_id: ""
     plausible_analytics_domain: ""
@@ -74,6 +77,8 @@ sphinx:
   # the browser log errors) and the local MathJax on every page.
   local_extensions:
     html_fixes: _ext
+    # a note next to each notebook's download button: how to run it outside the book
+    download_note: _ext
   extra_extensions:
     # Copies MathJax 3.2.2 into _build/html/_static/mathjax (at build-finished)
     # and points mathjax_path at it, instead of the default CDN copy.

@@ -50,6 +50,7 @@ parts:
     numbered: false
     chapters:
       - file: lmi-practice
+      - file: python-control
       - file: source-notes
   - caption: Back matter
     numbered: false

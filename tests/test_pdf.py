@@ -62,7 +62,7 @@ def _unavailable(message: str) -> None:
     pytest.skip(message)
 
 
-# Typeset prose has typographic quotes (MyST's smartquotes); the sources have ASCII ones.
+# Typeset prose has typographic quotes (MyST's smartquotes); the sources, ASCII ones.
 _QUOTES = str.maketrans({"\u2019": "'", "\u2018": "'", "\u201c": '"', "\u201d": '"'})
 
 

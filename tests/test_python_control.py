@@ -515,4 +515,6 @@ def test_appendix_names_every_bridged_function():
         "step_metrics",
         "closed_loop_norms",
     ):
-        assert f"`{name}" in text, f"the appendix does not mention `{name}`"
+        assert re.search(rf"`[^`]*\b{name}\b[^`]*`", text), (
+            f"the appendix does not mention `{name}` as code"
+        )

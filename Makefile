@@ -23,7 +23,7 @@ EXECUTED     := $(NOTEBOOKS:notebooks/%=$(EXECUTED_DIR)/%)
 RUNNER       := book/_ext/executed_notebooks.py
 HELPERS      := $(wildcard helpers/*.py)
 
-.PHONY: all book executed lint test test-unit test-notebooks test-edits test-lmi-property test-browser book-and-browser bench lab clean venv
+.PHONY: all book executed pdf lint test test-unit test-notebooks test-edits test-lmi-property test-browser test-pdf test-install book-and-browser bench lab clean venv
 
 all: test
 
@@ -60,7 +60,7 @@ $(EXECUTED_DIR)/%.ipynb: notebooks/%.ipynb $(HELPERS) $(RUNNER) $(STAMP)
 	@$(BOOK_ENV) $(BIN)/python $(RUNNER) $< $@
 
 test-unit: $(STAMP)
-	$(TEST_ENV) $(BIN)/python -m pytest -m "not browser and not edits and not lmi_property" --doctest-modules -n $(JOBS) tests helpers
+	$(TEST_ENV) $(BIN)/python -m pytest -m "not browser and not edits and not lmi_property and not install" --doctest-modules -n $(JOBS) tests helpers
 
 # nbval runs every cell (a cell that raises fails); the plugin keeps the outputs for the book.
 # Last chapter first: the later notebooks are the longer ones, so the two workers end together.
@@ -84,7 +84,23 @@ test-lmi-property: $(STAMP)
 	$(TEST_ENV) $(BIN)/python -m pytest -m lmi_property -n $(JOBS) -p no:cacheprovider tests/test_lmi_property.py
 
 test-browser: $(STAMP)
-	$(BIN)/python -m pytest -p no:cacheprovider -m browser tests
+	$(BIN)/python -m pytest -p no:cacheprovider -m "browser and not pdf" tests
+
+# The whole book as one PDF (book/_ext/pdf_book.py): the single-page HTML build, printed
+# by headless Chromium. Its own build directory, so it can run beside `make book`.
+PDF_DIR := book/_build/pdf
+pdf: $(STAMP)
+	$(MAKE) --no-print-directory -j$(JOBS) executed
+	$(BIN)/jupyter-book build --builder singlehtml --warningiserror --keep-going \
+	  --path-output $(PDF_DIR) book
+	$(BIN)/python book/_ext/pdf_book.py $(PDF_DIR)/_build/singlehtml $(PDF_DIR)/control-notebooks.pdf
+
+# A downloaded notebook runs after the one documented install, in a fresh venv.
+test-install: $(STAMP)
+	$(TEST_ENV) $(BIN)/python -m pytest -p no:cacheprovider -m install tests/test_install.py
+
+test-pdf: $(STAMP)
+	$(BIN)/python -m pytest -p no:cacheprovider -m pdf tests
 
 # Benchmarks (not part of `make test`: timings are noisy). One table; BENCH_ARGS=--quick
 # for a short run, --no-clone to skip the fresh-clone timings of make test/book/set-up.

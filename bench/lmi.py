@@ -59,7 +59,11 @@ from problems import RNG_SEED, Plant, h2_optimum, hinf_optimum  # noqa: E402
 from bench._report import HEADER, fit_exponent, markdown  # noqa: E402
 from bench._report import Row as SummaryRow  # noqa: E402
 from helpers import lmi  # noqa: E402
-from helpers.quadcopter import QuadParams, linearize_hover, performance_channels  # noqa: E402
+from helpers.quadcopter import (  # noqa: E402
+    QuadParams,
+    linearize_hover,
+    performance_channels,
+)
 
 SEED = RNG_SEED  # random plants: the seed of the test suite
 LAM = 0.5  # 1/s, the peak-to-peak decay rate of chapter 14 (the report's)

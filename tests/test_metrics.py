@@ -319,7 +319,8 @@ def test_result_is_read_only_mapping() -> None:
 def test_unknown_option_is_an_error() -> None:
     t = np.linspace(0.0, 5.0, 51)
     with pytest.raises(TypeError, match="tolerance"):
-        step_metrics(t, first_order(t, 1.0), 1.0, tolerance=0.05)  # type: ignore[call-arg]
+        # an unknown keyword (type checkers would flag it too)
+        step_metrics(t, first_order(t, 1.0), 1.0, tolerance=0.05)  # type: ignore
 
 
 # --------------------------------------------------------------------------

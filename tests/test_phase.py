@@ -8,7 +8,11 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from helpers.phase import classify_equilibrium, plot_vector_field, vector_field  # noqa: E402
+from helpers.phase import (  # noqa: E402
+    classify_equilibrium,
+    plot_vector_field,
+    vector_field,
+)
 
 
 def lin(A):

@@ -61,6 +61,10 @@ _PAGE_FIXES: tuple[tuple[str, str, str], ...] = (
 def fix_body(body: str) -> str:
     """The fixes to a page's body (the document's own HTML)."""
     body = body.replace('role="doc-biblioentry"', 'role="listitem"')
+    # myst-nb's toggles of folded cells ("Show code cell source") carry the label
+    # "Toggle hidden content", which is not their visible text (axe
+    # label-content-name-mismatch): the visible text names them instead.
+    body = body.replace('<summary aria-label="Toggle hidden content">', "<summary>")
     return _EMPTY_TH.sub(lambda m: f"<td{m['attrs']}>{m['inner']}</td>", body)
 
 

@@ -20,7 +20,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
-from bench import book, integrators, lmi  # noqa: E402
+from bench import book, integrators, lab, lmi  # noqa: E402
 from bench._report import HEADER, markdown  # noqa: E402
 
 
@@ -58,6 +58,7 @@ def main(argv: list[str]) -> int:
         ("integrators", lambda: integrators.run(quick)),
         ("lmi", lambda: lmi.run(quick)),
         ("book", lambda: book.run(clone)),
+        ("lab", lab.run),
     ):
         r, d = part()
         rows += r

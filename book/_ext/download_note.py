@@ -7,9 +7,10 @@ command that installs it (with JupyterLab) outside the repository, the command t
 
 from html import escape
 
+# Two lines (a shell continuation), so the command fits the note's box on any screen.
 INSTALL = (
-    "python3 -m pip install "
-    '"control-notebooks-helpers[lab] @ git+<URL of this repository>"'
+    "python3 -m pip install \\\n"
+    '    "control-notebooks-helpers[lab] @ git+<URL of this repository>"'
 )
 LOCAL = 'python3 -m pip install "./control-notebooks[lab]"'
 

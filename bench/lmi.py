@@ -328,16 +328,41 @@ def _fit(ns: list[int], ts: list[float]) -> float | None:
 
 
 PROPERTY_PLANTS = 200  # issue 16: at least 200 random plants per synthesis
+BEFORE = "b3b537c"  # the commit before issue 16's changes to helpers.lmi
+
+
+def lmi_before():
+    """``helpers/lmi.py`` as it was at commit ``BEFORE``, loaded from git history as
+    the module ``helpers._lmi_before`` (its relative imports resolve in helpers)."""
+    import subprocess
+    import types
+
+    name = "helpers._lmi_before"
+    if name in sys.modules:
+        return sys.modules[name]
+    src = subprocess.run(
+        ["git", "show", f"{BEFORE}:helpers/lmi.py"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
+    mod = types.ModuleType(name)
+    mod.__package__ = "helpers"
+    mod.__file__ = f"<git {BEFORE}:helpers/lmi.py>"
+    sys.modules[name] = mod  # dataclasses look their module up while being built
+    exec(compile(src, mod.__file__, "exec"), mod.__dict__)
+    return mod
 
 
 def property_sweep(count: int) -> tuple[list[SummaryRow], list[str]]:
     """Issue 16's property sweep: every synthesis of tests/test_lmi_property.py on
     ``count`` random plants in random units, with the code before issue 16
-    (bench/_lmi_before.py, commit b3b537c) and today's; success rate per synthesis
-    and every failure with its reason."""
+    (helpers/lmi.py at commit b3b537c, read from git) and today's; success rate per
+    synthesis and every failure with its reason."""
     import test_lmi_property as prop
 
-    from bench import _lmi_before
+    _lmi_before = lmi_before()
 
     plants = prop.cases(count)
     rows, lines = [], [f"\n## Property sweep (issue 16): {count} random plants\n"]

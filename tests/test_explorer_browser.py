@@ -22,6 +22,7 @@ import threading
 from pathlib import Path
 
 import pytest
+from lab_session import ARGS  # Chromium kept off the network, as in the Lab test
 
 pytestmark = pytest.mark.browser
 
@@ -30,15 +31,6 @@ HTML = ROOT / "book" / "_build" / "html"
 REQUIRE = os.environ.get("CN_REQUIRE_BROWSER") == "1"
 MIN_CHAPTERS = 8
 MAX_PAGE_MB = 1.5
-ARGS = [
-    "--host-resolver-rules=MAP * ~NOTFOUND , EXCLUDE 127.0.0.1",
-    "--proxy-server=http://127.0.0.1:9",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-gpu",
-    "--no-first-run",
-    "--disable-quic",
-]
 
 
 def _unavailable(msg: str) -> None:

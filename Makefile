@@ -9,8 +9,11 @@ PIP    := $(BIN)/python -m pip --disable-pip-version-check
 # Figures in the book come from the inline backend; tests draw off-screen.
 # CN_STRICT_CLAIMS=1: a false claim of the text fails the run (helpers.claims); `make lab`
 # leaves it unset, so a reader's edit shows a note instead and the notebook goes on.
-BOOK_ENV := MPLBACKEND=module://matplotlib_inline.backend_inline PYDEVD_DISABLE_FILE_VALIDATION=1 CN_STRICT_CLAIMS=1
-TEST_ENV := MPLBACKEND=Agg PYDEVD_DISABLE_FILE_VALIDATION=1 CN_STRICT_CLAIMS=1
+# One BLAS/OpenMP thread per process: the runs below put two or three processes on the
+# two cores, and the book's matrices are small (threads only fight over the cores).
+THREADS  := OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1
+BOOK_ENV := MPLBACKEND=module://matplotlib_inline.backend_inline PYDEVD_DISABLE_FILE_VALIDATION=1 CN_STRICT_CLAIMS=1 $(THREADS)
+TEST_ENV := MPLBACKEND=Agg PYDEVD_DISABLE_FILE_VALIDATION=1 CN_STRICT_CLAIMS=1 $(THREADS)
 # Notebooks run at once (kernels in parallel); the machine has 2 cores.
 JOBS ?= 2
 
@@ -23,7 +26,7 @@ EXECUTED     := $(NOTEBOOKS:notebooks/%=$(EXECUTED_DIR)/%)
 RUNNER       := book/_ext/executed_notebooks.py
 HELPERS      := $(wildcard helpers/*.py)
 
-.PHONY: all book executed pdf lint test test-unit test-notebooks test-edits test-lmi-property test-browser test-pdf test-install book-and-browser bench lab clean venv
+.PHONY: all book executed pdf lint test test-unit test-notebooks test-edits test-lmi-property test-browser test-lab test-pdf test-install book-and-browser bench lab clean venv
 
 all: test
 
@@ -45,10 +48,11 @@ book: $(STAMP)
 	@echo "The book is at file://$(CURDIR)/book/_build/html/index.html"
 
 # Every notebook under nbval (two at a time; the book re-uses these runs), then, side by side
-# on the two cores, the unit tests and [render the book, open every page in headless Chromium].
-# Each part's output is printed in one piece when it ends (--output-sync).
+# on the two cores: the unit tests, [render the book, open every page in headless Chromium],
+# and JupyterLab's Run All (it needs no built book; one kernel at a time, so it fills the
+# core the others leave idle). Each part's output is printed in one piece when it ends.
 test: lint test-notebooks
-	$(MAKE) --no-print-directory -j2 --output-sync=target test-unit book-and-browser
+	$(MAKE) --no-print-directory -j3 --output-sync=target test-unit book-and-browser test-lab
 
 book-and-browser: $(STAMP)
 	$(MAKE) --no-print-directory book
@@ -83,8 +87,14 @@ test-edits: $(STAMP)
 test-lmi-property: $(STAMP)
 	$(TEST_ENV) $(BIN)/python -m pytest -m lmi_property -n $(JOBS) -p no:cacheprovider tests/test_lmi_property.py
 
+# The built book in headless Chromium (every page, the explorers); `make test-lab` is the
+# JupyterLab part (Run All of one notebook per part, and a student's edit).
 test-browser: $(STAMP)
-	$(BIN)/python -m pytest -p no:cacheprovider -m "browser and not pdf" tests
+	$(THREADS) $(BIN)/python -m pytest -p no:cacheprovider -m "browser and not pdf" \
+	  --ignore=tests/test_lab_browser.py tests
+
+test-lab: $(STAMP)
+	$(THREADS) $(BIN)/python -m pytest -p no:cacheprovider tests/test_lab_browser.py
 
 # The whole book as one PDF (book/_ext/pdf_book.py): the single-page HTML build, printed
 # by headless Chromium. Its own build directory, so it can run beside `make book`.

@@ -49,8 +49,9 @@ Chromium runs with every host name mapped to "not found" and a dead proxy for
 everything but the loopback address, so a page that relied on a CDN fails here in the
 same way whether or not the machine is online, and no request can leave the machine.
 
-A full-page screenshot of each page (at 1280 px) is saved as
-``book/_build/screenshots/<page>.png``, and the first screen at 390 px as
+The first screen of each page at 1280 px is saved as
+``book/_build/screenshots/<page>.png`` (the whole page with ``CN_FULL_SCREENSHOTS=1``:
+a PNG of a 20 000-pixel page costs seconds per page), and the first screen at 390 px as
 ``book/_build/screenshots/phone/<page>.png`` (``<page>`` is the document name, e.g.
 ``notebooks/01-numerical-integration``): look at them. ``screenshots/report.json``
 lists, per page, the time spent and what was counted (formulas, images, animation
@@ -98,6 +99,7 @@ HOST = "127.0.0.1"
 # Pages open at once. The work is CPU-bound (style, layout, MathJax): about 1 s of CPU
 # for a short page and 2-4 s for a long notebook page, 15-20 s for the whole book.
 CONCURRENCY = int(os.environ.get("CN_BROWSER_JOBS", "4"))
+FULL_SHOTS = os.environ.get("CN_FULL_SCREENSHOTS") == "1"  # else the first screen
 # Seconds for one page, all checks included: generous, for a loaded machine (8 sessions
 # on 2 cores made a long chapter take 185 s).
 PAGE_TIMEOUT = 480.0
@@ -697,7 +699,8 @@ async def _visit(
                 shot = SHOTS / f"{page_name}.png"
                 shot.parent.mkdir(parents=True, exist_ok=True)
                 await page.evaluate("window.scrollTo(0, 0)")
-                await _screenshot(context, page, shot, visit.report["height"])
+                height = visit.report["height"] if FULL_SHOTS else VIEWPORT["height"]
+                await _screenshot(context, page, shot, height)
                 visit.screenshot = shot
                 visit.phases["screenshot"] = time.perf_counter() - t
                 t = time.perf_counter()

@@ -3,9 +3,10 @@
 :func:`step_metrics` computes the four classic figures of merit of a sampled
 step response (rise time, settling time, overshoot, steady-state error) and
 returns them as a read-only mapping, :class:`StepMetrics`. :func:`trapezoid`
-integrates a sampled signal, :func:`time_above` measures how long it exceeds
-a limit between samples (crossings located on the linear interpolant, not
-counted in whole steps). Bad input raises :class:`StepMetricsError`, a
+integrates a sampled signal and :func:`cumulative_trapezoid` gives its running
+integral; :func:`time_above` measures how long it exceeds a limit between
+samples (crossings located on the linear interpolant, not counted in whole
+steps). Bad input raises :class:`StepMetricsError`, a
 :class:`ValueError` whose message names the offending argument.
 """
 
@@ -24,6 +25,7 @@ __all__ = [
     "StepMetricsError",
     "step_metrics",
     "trapezoid",
+    "cumulative_trapezoid",
     "time_above",
 ]
 
@@ -297,6 +299,45 @@ def trapezoid(y: ArrayLike, t: ArrayLike) -> float:
             f"y and t must be 1-D of one length; got {yy.shape} and {tt.shape}"
         )
     return float(np.sum(0.5 * (yy[1:] + yy[:-1]) * np.diff(tt)))
+
+
+def cumulative_trapezoid(y: ArrayLike, t: ArrayLike) -> NDArray[np.float64]:
+    """Running trapezoid integral of samples y(t) along the first axis, from 0.
+
+    ``out[0] = 0`` and ``out[k] = out[k-1] + (y[k-1] + y[k]) / 2 (t[k] - t[k-1])``:
+    :func:`scipy.integrate.cumulative_trapezoid` with ``initial=0``, so
+    ``out[-1]`` is :func:`trapezoid` of a 1-D signal.
+
+    Parameters
+    ----------
+    y : array_like, shape (N,) or (N, ...)
+        Samples; each column is integrated on its own.
+    t : array_like, shape (N,)
+        Increasing sample times.
+
+    Returns
+    -------
+    ndarray, shape of y
+        The integral from ``t[0]`` to each ``t[k]``, in the units of y times t.
+
+    Examples
+    --------
+    >>> cumulative_trapezoid([0.0, 1.0, 2.0], [0.0, 1.0, 2.0])
+    array([0. , 0.5, 2. ])
+    >>> cumulative_trapezoid([[1.0, 0.0], [1.0, 2.0]], [0.0, 0.5])
+    array([[0. , 0. ],
+           [0.5, 0.5]])
+    """
+    yy = _real_array("y", y)
+    tt = _real_array("t", t)
+    if tt.ndim != 1 or yy.ndim == 0 or yy.shape[0] != tt.size:
+        raise StepMetricsError(
+            f"t must have shape (N,) and y (N,) or (N, ...); got {tt.shape} and "
+            f"{yy.shape}"
+        )
+    dt = np.diff(tt).reshape((-1,) + (1,) * (yy.ndim - 1))
+    steps = 0.5 * (yy[1:] + yy[:-1]) * dt
+    return np.concatenate([np.zeros((1,) + yy.shape[1:]), np.cumsum(steps, axis=0)])
 
 
 def time_above(t: ArrayLike, y: ArrayLike, level: ArrayLike) -> float:

@@ -1,4 +1,5 @@
-"""Tests of helpers.metrics.step_metrics against hand-computed responses.
+"""Tests of helpers.metrics: step_metrics against hand-computed responses, the
+trapezoid sums against scipy.integrate.
 
 Expected values come from the defining formulas (closed forms, or scipy
 root-finding on the exact analytic response), never from running the code
@@ -16,9 +17,17 @@ from collections.abc import Callable
 
 import numpy as np
 import pytest
+from scipy.integrate import cumulative_trapezoid as scipy_cumulative_trapezoid
+from scipy.integrate import trapezoid as scipy_trapezoid
 from scipy.optimize import brentq
 
-from helpers.metrics import StepMetrics, StepMetricsError, step_metrics
+from helpers.metrics import (
+    StepMetrics,
+    StepMetricsError,
+    cumulative_trapezoid,
+    step_metrics,
+    trapezoid,
+)
 
 KEYS = ("rise_time", "settling_time", "overshoot", "steady_state_error")
 
@@ -438,3 +447,62 @@ def test_zero_step_uses_interpolated_start() -> None:
     # y(0.5) = 1 by linear interpolation between (0, 0) and (1, 2).
     with pytest.raises(ValueError, match=r"^reference must differ.*y\(t_step\) = 1\.0"):
         step_metrics([0.0, 1.0, 2.0], [0.0, 2.0, 2.0], 1.0, t_step=0.5)
+
+
+# ---------------------------------------------------------------------------
+# trapezoid sums: scipy.integrate is the independent reference
+# ---------------------------------------------------------------------------
+
+_RNG = np.random.default_rng(21)
+_T_UNEVEN = np.sort(np.concatenate([[0.0, 3.0], _RNG.uniform(0.0, 3.0, 40)]))
+
+
+@pytest.mark.parametrize(
+    "y",
+    [
+        np.sin(_T_UNEVEN),
+        np.column_stack([np.sin(_T_UNEVEN), _T_UNEVEN**2, np.ones_like(_T_UNEVEN)]),
+        _RNG.normal(size=(_T_UNEVEN.size, 2, 3)),
+    ],
+    ids=["1-D", "(N, 3)", "(N, 2, 3)"],
+)
+def test_cumulative_trapezoid_is_scipys_with_initial_zero(y: np.ndarray) -> None:
+    out = cumulative_trapezoid(y, _T_UNEVEN)
+    ref = scipy_cumulative_trapezoid(y, _T_UNEVEN, axis=0, initial=0)
+    assert out.shape == y.shape
+    assert np.all(out[0] == 0.0)
+    np.testing.assert_allclose(out, ref, rtol=1e-13, atol=1e-13)
+    np.testing.assert_allclose(
+        out[-1], scipy_trapezoid(y, _T_UNEVEN, axis=0), rtol=1e-13, atol=1e-13
+    )
+
+
+def test_cumulative_trapezoid_is_exact_for_a_linear_signal() -> None:
+    # the trapezoid rule integrates a + b t exactly: a t + b t^2 / 2
+    out = cumulative_trapezoid(2.0 - 0.5 * _T_UNEVEN, _T_UNEVEN)
+    exact = 2.0 * _T_UNEVEN - 0.25 * _T_UNEVEN**2
+    np.testing.assert_allclose(out, exact, rtol=0.0, atol=1e-13)
+
+
+def test_trapezoid_is_the_last_running_value_and_scipys() -> None:
+    y = np.exp(-_T_UNEVEN)
+    assert trapezoid(y, _T_UNEVEN) == pytest.approx(
+        cumulative_trapezoid(y, _T_UNEVEN)[-1], rel=1e-14
+    )
+    assert trapezoid(y, _T_UNEVEN) == pytest.approx(
+        scipy_trapezoid(y, _T_UNEVEN), rel=1e-14
+    )
+
+
+@pytest.mark.parametrize(
+    ("y", "t"),
+    [
+        (np.zeros(3), np.zeros(4)),
+        (np.float64(1.0), np.zeros(1)),
+        (np.zeros(3), np.zeros((3, 1))),
+    ],
+    ids=["length mismatch", "scalar y", "2-D t"],
+)
+def test_cumulative_trapezoid_rejects_bad_shapes(y: np.ndarray, t: np.ndarray) -> None:
+    with pytest.raises(StepMetricsError, match=r"^t must have shape \(N,\) and y"):
+        cumulative_trapezoid(y, t)

@@ -16,7 +16,6 @@ and summarise what a simulation gave.
 
 from __future__ import annotations
 
-import inspect
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -26,7 +25,7 @@ import numpy as np
 from matplotlib.animation import FuncAnimation
 
 from ..animation import frames_for, freeze_background, to_html
-from ..metrics import time_above
+from ..metrics import cumulative_trapezoid, time_above
 from .kinematics import PhantomParams, phantom_fk
 from .tracking import SampledReference, arm_points, tip_error
 
@@ -82,8 +81,7 @@ class TrackingRun:
         self.tip_err = tip_error(self.X[:, :3], p_d, self.params)
         dq = self.X[:, :3] - self.qd
         self.s = self.X[:, 3:] - self.dqd + dq @ np.asarray(self.gains.alpha).T
-        steps = 0.5 * (self.s[1:] + self.s[:-1]) * np.diff(self.t)[:, None]
-        self.int_s = np.vstack([np.zeros(3), np.cumsum(steps, axis=0)])
+        self.int_s = cumulative_trapezoid(self.s, self.t)
 
 
 def _window(t: np.ndarray, a: float, b: float) -> np.ndarray:
@@ -462,13 +460,6 @@ class ArmAnimation:
         return {"text": stamp.get_text(), "tips": tips, "ref": refs}
 
 
-def _words(**words: Any) -> dict[str, Any]:
-    # the words to_html takes (alt, frame_alt, name: the book's accessibility
-    # branch); an older to_html without them gets none
-    accepted = inspect.signature(to_html).parameters
-    return {k: v for k, v in words.items() if k in accepted and v is not None}
-
-
 def arm_animation(
     runs: Mapping[str, TrackingRun],
     ref: SampledReference,
@@ -570,12 +561,16 @@ def arm_animation(
     frozen = np.asarray(fig.canvas.buffer_rgba()).copy()
     fps = (times.size - 1) / (times[-1] - times[0])  # real time
     anim = FuncAnimation(fig, draw, frames=times.size)
-    words = _words(
+    player = to_html(
+        anim,
+        fps=fps,
+        mode="once",
+        max_frames=60,
+        max_mb=2.0,
         alt=alt,
-        name=name,
         frame_alt=[f"t = {tt:.2f} s." for tt in times] if alt else None,
+        name=name,
     )
-    player = to_html(anim, fps=fps, mode="once", max_frames=60, max_mb=2.0, **words)
     # (not fignum_exists: pyplot reuses the number of a closed figure)
     closed = all(plt.figure(num) is not fig for num in plt.get_fignums())
     return ArmAnimation(

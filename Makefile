@@ -24,7 +24,7 @@ NOTEBOOKS    := $(sort $(wildcard notebooks/[0-9][0-9]-*.ipynb))
 EXECUTED_DIR := book/_build/executed
 EXECUTED     := $(NOTEBOOKS:notebooks/%=$(EXECUTED_DIR)/%)
 RUNNER       := book/_ext/executed_notebooks.py
-HELPERS      := $(wildcard helpers/*.py)
+HELPERS      := $(wildcard helpers/*.py helpers/*/*.py)
 
 .PHONY: all book executed pdf lint test test-unit test-notebooks test-edits test-lmi-property test-browser test-lab test-pdf test-install book-and-browser bench lab clean venv
 

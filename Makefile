@@ -113,7 +113,8 @@ test-pdf: $(STAMP)
 	$(BIN)/python -m pytest -p no:cacheprovider -m pdf tests
 
 # Benchmarks (not part of `make test`: timings are noisy). One table; BENCH_ARGS=--quick
-# for a short run, --no-clone to skip the fresh-clone timings of make test/book/set-up.
+# for a short run, --no-clone to skip the fresh-clone timings of make test/book/set-up,
+# "--only lab" (or integrators, lmi, book; comma-separated) for some parts only.
 bench: $(STAMP)
 	$(BIN)/python bench/run.py $(BENCH_ARGS)
 

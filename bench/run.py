@@ -52,14 +52,18 @@ def machine() -> str:
 
 def main(argv: list[str]) -> int:
     quick, clone = "--quick" in argv, "--no-clone" not in argv
+    # --only NAME[,NAME]: just these parts (integrators, lmi, book, lab)
+    only = argv[argv.index("--only") + 1].split(",") if "--only" in argv else None
     header = machine()
     rows, detail = [], []
-    for _name, part in (
+    for name, part in (
         ("integrators", lambda: integrators.run(quick)),
         ("lmi", lambda: lmi.run(quick)),
         ("book", lambda: book.run(clone)),
         ("lab", lab.run),
     ):
+        if only is not None and name not in only:
+            continue
         r, d = part()
         rows += r
         detail += d

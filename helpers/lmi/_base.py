@@ -45,6 +45,9 @@ class LMIError(RuntimeError):
         self.worst_lmi_eig = worst_lmi_eig
         self.timings: Timings | None = None
         self.steps: tuple[str, ...] = ()  # the ladder steps tried (see _synthesize)
+        # the solver's (X, Y), mapped to the caller's plant, when it returned one
+        # that failed the check: the ladder certifies its gain alone
+        self.point: tuple[np.ndarray, np.ndarray] | None = None
 
 
 class InfeasibleError(LMIError):

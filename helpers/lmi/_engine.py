@@ -26,6 +26,10 @@ def _solve(
     prob: cp.Problem, solver: str, options: Mapping[str, Any], what: str
 ) -> float:
     """Solve, gate on the status, return the wall time of ``prob.solve``."""
+    if solver == "CLARABEL" and "accept_unknown" not in options:
+        # Clarabel's "insufficient progress" with a point: 'optimal_inaccurate',
+        # and the independent check decides (it never accepts an uncertified point)
+        options = dict(options, accept_unknown=True)
     t0 = time.perf_counter()
     try:
         prob.solve(solver=solver, **options)
@@ -124,6 +128,7 @@ def _program(
     level_cap: float | None,
     clock: _Clock,
     widest: bool = False,
+    gain: np.ndarray | None = None,
 ) -> _Program:
     """Build the problem: the method's LMIs, ``X >= margin I``, and the objective.
 
@@ -134,7 +139,8 @@ def _program(
     t0 = time.perf_counter()
     n, nu = dims["n"], dims["nu"]
     X = cp.Variable((n, n), symmetric=True)
-    Y = cp.Variable((nu, n))
+    # with a fixed gain K the LMIs are an analysis problem in X alone (Y = K X)
+    Y = cp.Variable((nu, n)) if gain is None else gain @ X
     if widest:  # the bound fixed; the margin s of every strict LMI maximised
         s = cp.Variable()
         cons, level, aux = build(X, Y, verts, s)
@@ -242,13 +248,15 @@ def _certify(
                 else f"definite by {relative:.2g} of its own diagonal only, "
                 "within rounding"
             )
-            raise VerificationError(
+            exc = VerificationError(
                 f"{what}: the returned (X, Y) do not satisfy the LMIs strictly ({why}; "
                 f"margin {margin:g})",
                 status=cp.OPTIMAL,
                 value=value,
                 worst_lmi_eig=worst,
             )
+            exc.point = (X, np.asarray(Y))
+            raise exc
         try:
             K = np.linalg.solve(X, Y.T).T  # Y X^{-1}, X symmetric
         except np.linalg.LinAlgError:
@@ -375,6 +383,71 @@ def _synthesize(
         used["scale"], used["relative"] = scale, rel
         return prog, X, Y, K, level, vals, dt, worst, poles
 
+    def by_gain(point, cap, label):
+        """The gain of a point that failed the check, certified alone: the LMIs
+        with ``Y = K X`` are an analysis problem in X, solved in the closed
+        loop's own coordinates (:func:`_scaling.closed_loop_coordinates`), first
+        for the least level, then with the level fixed a little above it and
+        the margin maximised."""
+        X0, Y0 = point
+        try:
+            K = np.linalg.solve(_sym(X0), Y0.T).T
+        except np.linalg.LinAlgError:
+            return None
+        if not np.all(np.isfinite(K)):
+            return None
+        if any(
+            np.linalg.eigvals(v["A"] + v["B1"] @ K).real.max() >= 0 for v in verts
+        ):
+            return None
+        try:
+            T = _scaling.closed_loop_coordinates(verts, K, X0)
+        except (np.linalg.LinAlgError, ValueError):
+            return None
+        vs = _scaling.transform(verts, T)
+        KT = K @ T
+        name = f"{label}: its gain alone, in closed-loop coordinates"
+        found = None
+        for widest in (False, True):
+            if widest:
+                if found is None:
+                    return None
+                cap_w = (1.0 + 1e-6) * found
+                cap_w = cap_w if cap is None else min(cap, cap_w)
+            prog = _program(
+                dims, build, vs, margin, cap_w if widest else None, clock, widest, KT
+            )
+            goal = "the margin maximised" if widest else "the least bound"
+            try:
+                Xh, _, level, vals, dt = _run(
+                    prog, solver, solver_options, what, clock, level_to_norm
+                )
+                found = level
+                if cap is not None and level > cap:
+                    raise VerificationError(
+                        f"{what}: the gain reaches {level_to_norm(level):.6g} only",
+                        status=prog.prob.status,
+                        value=level_to_norm(level),
+                    )
+                vals = dict(known, **vals)
+                X = T @ _sym(Xh) @ T.T
+                X, K2, worst, poles, rel = _certify(
+                    what, verts, numeric, X, K @ X, vals, margin,
+                    level_to_norm(level), clock,
+                )  # fmt: skip
+            except LMIError as exc:
+                steps.append(f"{name}, {goal}: not certified, {_reason(exc)}")
+                if exc.value is not None and found is None:
+                    found = norm_to_level(exc.value)
+                continue
+            steps.append(
+                f"{name}, {goal}: certified (solver status {prog.prob.status!r}, "
+                f"relative margin {rel:.2g})"
+            )
+            used["scale"], used["relative"] = None, rel
+            return prog, X, K @ X, K2, level, vals, dt, worst, poles
+        return None
+
     def named(label, scale):
         if scale is None:
             return label + (", unscaled" if up_front else "")
@@ -403,6 +476,10 @@ def _synthesize(
                 last = exc
                 if exc.value is not None and np.isfinite(exc.value) and exc.value > 0:
                     values.append(float(exc.value))
+                if exc.point is not None:
+                    got = by_gain(exc.point, cap, named(label, scale))
+                    if got is not None:
+                        return got
         if cap is None and values:
             best = values[-1]
             for delta in _BOUND_STEPS:

@@ -137,3 +137,52 @@ def record(scale: tuple[np.ndarray, np.ndarray] | None, up_front: bool) -> dict:
     if scale is None:
         return {"state": None, "input": None, "up_front": up_front}
     return {"state": scale[0].copy(), "input": scale[1].copy(), "up_front": up_front}
+
+
+def transform(verts: list[Vertex], T: np.ndarray) -> list[Vertex]:
+    """The vertices in the state coordinates ``x = T x_hat`` (any invertible T).
+
+    ``A_hat = T^{-1} A T``, ``B_hat = T^{-1} B``, ``C_hat = C T``; the inputs
+    keep their units. With a fixed gain ``K`` (``K_hat = K T``) every LMI of
+    :mod:`helpers.lmi` is the same after the congruence ``diag(T^{-1}, I)``,
+    and ``X = T X_hat T'`` maps a solution back.
+    """
+    Ti = np.linalg.inv(T)
+    out = []
+    for v in verts:
+        w = dict(v)
+        for name, M in v.items():
+            if name in ROW_STATE:
+                M = Ti @ M
+            if name in COL_STATE:
+                M = M @ T
+            w[name] = M
+        out.append(w)
+    return out
+
+
+def closed_loop_coordinates(
+    verts: list[Vertex], K: np.ndarray, X0: np.ndarray
+) -> np.ndarray:
+    """T with ``T T'`` the closed loop's disturbance Gramian, sized like ``X0``.
+
+    ``W = sum_i W_i``, ``(A_i + B1_i K) W_i + W_i (A_i + B1_i K)' + B2_i B2_i'
+    + eps I = 0`` (eps = 1e-9 of ``|B2_i|^2``, so that W is definite), scaled
+    to the trace of the solver's X0; the certificate of a gain is near
+    ``T T'`` in every LMI of the package, so in these coordinates it is near
+    the identity.
+    """
+    import scipy.linalg as sla
+
+    n = K.shape[1]
+    W = np.zeros((n, n))
+    for v in verts:
+        Acl = v["A"] + v["B1"] @ K
+        BB = v["B2"] @ v["B2"].T
+        eps = 1e-9 * max(float(np.linalg.norm(BB, 2)), np.finfo(float).tiny)
+        Wi = sla.solve_continuous_lyapunov(Acl, -(BB + eps * np.eye(n)))
+        W += (Wi + Wi.T) / 2
+    t0 = float(np.trace(X0))
+    if np.isfinite(t0) and t0 > 0:
+        W *= t0 / float(np.trace(W))
+    return np.linalg.cholesky(W)

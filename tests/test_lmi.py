@@ -392,7 +392,6 @@ from cvxpy.reductions.solvers.solving_chain import SolvingChain  # noqa: E402
 from helpers.lmi import (  # noqa: E402
     LMIError,
     Timings,
-    VerificationError,
     l1_lambda_sweep,
     mixed_hinf_h2_sweep,
 )
@@ -432,23 +431,20 @@ def test_solver_options_reach_the_solver():
         np.isfinite(info.value.value) and info.value.value > 0
     )  # the unverified level of the last iterate
     # SCS with a loose tolerance: "optimal" only to 1e-2, so the strict check (margin
-    # 1e-7) must refuse the
-    # point; the exception keeps the unverified value and the failing eigenvalue for
-    # diagnosis
+    # 1e-7) refuses its point; the ladder then certifies the point's gain alone
+    # (a certificate without a solver), whose bound is the gain's own H2 norm
     opt, _ = h2_optimum(p)
-    with pytest.raises(VerificationError, match="fails the independent check") as info:
-        h2_state_feedback(
-            p.A,
-            p.B1,
-            p.B2,
-            p.C,
-            p.D,
-            solver="SCS",
-            solver_options={"eps_abs": 1e-2, "eps_rel": 1e-2},
-        )
-    assert info.value.worst_lmi_eig >= 0 and info.value.status == cp.OPTIMAL
-    assert info.value.value == pytest.approx(opt, rel=5e-2)
-    assert info.value.timings.solve > 0
+    res = h2_state_feedback(
+        p.A, p.B1, p.B2, p.C, p.D,
+        solver="SCS", solver_options={"eps_abs": 1e-2, "eps_rel": 1e-2},
+    )  # fmt: skip
+    assert "fails the independent check" in res.extra["steps"][0]
+    assert "certificate without a solver: certified" in res.extra["steps"][-1]
+    Acl, Ccl = p.A + p.B1 @ res.K, p.C + p.D @ res.K
+    W = sla.solve_continuous_lyapunov(Acl, -p.B2 @ p.B2.T)
+    true = float(np.sqrt(np.trace(Ccl @ W @ Ccl.T)))
+    assert true <= res.norm <= true * (1 + 1e-6)  # the gain's norm, certified
+    assert opt * (1 - 1e-7) <= res.norm <= opt * (1 + 5e-2)
 
 
 @pytest.mark.parametrize(

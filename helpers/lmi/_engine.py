@@ -1,4 +1,4 @@
-"""Solve, certify, and the fallback ladder of :mod:`helpers.lmi`."""
+"""The fallback ladder of :mod:`helpers.lmi` (one solve, its check: :mod:`._solve`)."""
 
 from __future__ import annotations
 
@@ -10,58 +10,16 @@ from typing import Any
 import cvxpy as cp
 import numpy as np
 
-from . import _scaling
+from . import _gain, _scaling
 from ._base import (
     InfeasibleError,
     LMIError,
     Synthesis,
-    Timings,
     VerificationError,
     _check_stabilizable,
 )
-from ._blocks import _check_blocks, _sym
-
-
-def _solve(
-    prob: cp.Problem, solver: str, options: Mapping[str, Any], what: str
-) -> float:
-    """Solve, gate on the status, return the wall time of ``prob.solve``."""
-    if solver == "CLARABEL" and "accept_unknown" not in options:
-        # Clarabel's "insufficient progress" with a point: 'optimal_inaccurate',
-        # and the independent check decides (it never accepts an uncertified point)
-        options = dict(options, accept_unknown=True)
-    t0 = time.perf_counter()
-    try:
-        prob.solve(solver=solver, **options)
-    except TypeError as exc:  # an option the solver does not know
-        raise ValueError(
-            f"solver_options: {solver} rejected an option ({exc})"
-        ) from None
-    except cp.error.SolverError as exc:
-        raise LMIError(
-            f"{what}: solver {solver} failed without a status ({exc}); the problem may "
-            "be "
-            "badly scaled or infeasible",
-            status="solver_error",
-        ) from None
-    dt = time.perf_counter() - t0
-    if prob.status in (cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE):
-        raise InfeasibleError(
-            f"{what}: the LMIs are infeasible (solver {solver} status "
-            f"{prob.status!r}); "
-            "is (A, B1) stabilisable at every vertex, and is the requested bound "
-            "achievable?",
-            status=prob.status,
-        )
-    if prob.status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
-        raise LMIError(
-            f"{what}: solver {solver} returned status {prob.status!r}, not 'optimal'",
-            status=prob.status,
-        )
-    # 'optimal_inaccurate' goes on to the independent check, which decides; the
-    # result reports the status either way.
-    return dt
-
+from ._blocks import _sym
+from ._solve import _certify, _Clock, _program, _run
 
 _WHAT = {
     "hinf": "H-infinity synthesis",
@@ -69,32 +27,6 @@ _WHAT = {
     "l1": "peak-to-peak synthesis",
     "mixed": "mixed H-infinity/H2 synthesis",
 }
-
-
-class _Clock:
-    """Accumulates the stage times of one synthesis (see :class:`Timings`)."""
-
-    def __init__(self) -> None:
-        self.start = time.perf_counter()
-        self.stages = dict(construction=0.0, compile=0.0, solve=0.0, verify=0.0)
-
-    def add(self, stage: str, seconds: float) -> None:
-        self.stages[stage] += float(seconds)
-
-    def timings(self) -> Timings:
-        return Timings(**self.stages, total=time.perf_counter() - self.start)
-
-
-@dataclass
-class _Program:
-    """One cvxpy problem of a synthesis, with the handles needed to read its
-    solution."""
-
-    prob: cp.Problem
-    X: Any
-    Y: Any
-    level: Any
-    aux: dict[str, Any]
 
 
 def _identity(x: float) -> float:
@@ -118,167 +50,9 @@ class _Spec:
     numeric: Callable[[dict, np.ndarray, np.ndarray, dict], list]
     level_to_norm: Callable[[float], float] = _identity
     norm_to_level: Callable[[float], float] = _identity
-
-
-def _program(
-    dims: dict[str, int],
-    build: Callable[..., tuple[list, Any, dict]],
-    verts: list[dict[str, np.ndarray]],
-    margin: float,
-    level_cap: float | None,
-    clock: _Clock,
-    widest: bool = False,
-    gain: np.ndarray | None = None,
-) -> _Program:
-    """Build the problem: the method's LMIs, ``X >= margin I``, and the objective.
-
-    Without ``level_cap`` the objective is the level (gamma, trace Q, zeta). With
-    it, the level is capped and the objective is kappa with ``|Y|^2 <= kappa``,
-    ``X >= I / kappa`` (small gains).
-    """
-    t0 = time.perf_counter()
-    n, nu = dims["n"], dims["nu"]
-    X = cp.Variable((n, n), symmetric=True)
-    # with a fixed gain K the LMIs are an analysis problem in X alone (Y = K X)
-    Y = cp.Variable((nu, n)) if gain is None else gain @ X
-    if widest:  # the bound fixed; the margin s of every strict LMI maximised
-        s = cp.Variable()
-        cons, level, aux = build(X, Y, verts, s)
-        cons += [X >> s * np.eye(n), s <= 1.0, level <= level_cap]
-        prog = _Program(cp.Problem(cp.Maximize(s), cons), X, Y, level, aux)
-        clock.add("construction", time.perf_counter() - t0)
-        return prog
-    cons, level, aux = build(X, Y, verts, margin)
-    cons.append(X >> margin * np.eye(n))
-    if level_cap is None:
-        objective = cp.Minimize(level)
-    else:
-        kappa = cp.Variable(nonneg=True)
-        cons += [
-            level <= level_cap,
-            cp.bmat([[kappa * np.eye(nu), Y], [Y.T, np.eye(n)]]) >> 0,  # |Y|^2 <= kappa
-            cp.bmat([[X, np.eye(n)], [np.eye(n), kappa * np.eye(n)]])
-            >> 0,  # X >= I / kappa
-        ]
-        objective = cp.Minimize(kappa)
-        aux = dict(aux, kappa=kappa)
-    prog = _Program(cp.Problem(objective, cons), X, Y, level, aux)
-    clock.add("construction", time.perf_counter() - t0)
-    return prog
-
-
-def _run(
-    prog: _Program,
-    solver: str,
-    options: Mapping[str, Any],
-    what: str,
-    clock: _Clock,
-    level_to_norm: Callable[[float], float],
-) -> tuple[np.ndarray, np.ndarray, float, dict[str, Any], float]:
-    """Solve ``prog`` (status-gated) and read X, Y, the level and the auxiliary
-    values."""
-    prob = prog.prob
-    stats_before = (
-        prob.solver_stats
-    )  # a re-solved problem keeps the previous stats until the solver returns
-    try:
-        wall = _solve(prob, solver, options, what)
-    except LMIError as exc:
-        lv = prog.level.value  # current only when the solver returned a status
-        if (
-            exc.status not in (None, "solver_error")
-            and exc.value is None
-            and lv is not None
-            and np.isfinite(lv)
-        ):
-            exc.value = level_to_norm(float(lv))
-        raise
-    finally:
-        if prob.compilation_time is not None:
-            clock.add("compile", prob.compilation_time)
-        stats = prob.solver_stats
-        if (
-            stats is not None
-            and stats is not stats_before
-            and stats.solve_time is not None
-        ):
-            clock.add("solve", stats.solve_time)
-    vals = {
-        k: (np.asarray(a.value) if not np.isscalar(a.value) else float(a.value))
-        for k, a in prog.aux.items()
-    }
-    return (
-        np.asarray(prog.X.value),
-        np.asarray(prog.Y.value),
-        float(prog.level.value),
-        vals,
-        wall,
-    )
-
-
-def _certify(
-    what: str,
-    verts: list[dict[str, np.ndarray]],
-    numeric: Callable,
-    X: np.ndarray,
-    Y: np.ndarray,
-    vals: dict[str, Any],
-    margin: float,
-    value: float,
-    clock: _Clock,
-) -> tuple[np.ndarray, np.ndarray, float, tuple[np.ndarray, ...], float]:
-    """The independent check (numpy only), on the plant as the caller gave it.
-
-    Every LMI block rebuilt from ``(X, Y)`` and the scalars must be definite
-    with the right sign, by more than the rounding errors of the check relative
-    to the block's own data (:func:`_check_blocks`); ``K = Y X^{-1}``; every
-    ``A_i + B1_i K`` Hurwitz. Returns X, K, the worst eigenvalue, the poles and
-    the relative margin achieved.
-    """
-    t0 = time.perf_counter()
-    try:
-        X = _sym(X)
-        blocks = [b for v in verts for b in numeric(v, X, Y, vals)]
-        blocks.append((X, +1))
-        worst, relative, ok = _check_blocks(blocks)
-        if not ok:
-            why = (
-                f"worst eigenvalue {worst:.3g} >= 0"
-                if not worst < 0
-                else f"definite by {relative:.2g} of its own diagonal only, "
-                "within rounding"
-            )
-            exc = VerificationError(
-                f"{what}: the returned (X, Y) do not satisfy the LMIs strictly ({why}; "
-                f"margin {margin:g})",
-                status=cp.OPTIMAL,
-                value=value,
-                worst_lmi_eig=worst,
-            )
-            exc.point = (X, np.asarray(Y))
-            raise exc
-        try:
-            K = np.linalg.solve(X, Y.T).T  # Y X^{-1}, X symmetric
-        except np.linalg.LinAlgError:
-            raise VerificationError(
-                f"{what}: X is singular, no gain can be formed",
-                status=cp.OPTIMAL,
-                value=value,
-                worst_lmi_eig=worst,
-            ) from None
-        poles = tuple(np.linalg.eigvals(v["A"] + v["B1"] @ K) for v in verts)
-        worst_re = max(float(p.real.max()) for p in poles)
-        if not worst_re < 0:
-            raise VerificationError(
-                f"{what}: A + B1 K is not Hurwitz at every vertex (max Re = "
-                f"{worst_re:.3g})",
-                status=cp.OPTIMAL,
-                value=value,
-                worst_lmi_eig=worst,
-            )
-    finally:
-        clock.add("verify", time.perf_counter() - t0)
-    return X, K, worst, poles, relative
+    #: "hinf", "h2" or "l1" when a gain's certificate has a closed form
+    #: (:mod:`._gain`, one vertex); None for the designs with one X for several LMIs
+    gain_kind: str | None = None
 
 
 #: Tighter Clarabel tolerances for the second rung of the ladder.
@@ -374,6 +148,8 @@ def _synthesize(
                 steps.append(f"{label}: not certified, {_reason(exc)}")
             raise
         except LMIError as exc:
+            if isinstance(exc, VerificationError):
+                exc.status = prog.prob.status
             steps.append(f"{label}: not certified, {_reason(exc)}")
             raise
         steps.append(
@@ -381,7 +157,48 @@ def _synthesize(
             f"relative margin {rel:.2g})"
         )
         used["scale"], used["relative"] = scale, rel
-        return prog, X, Y, K, level, vals, dt, worst, poles
+        return prog.prob.status, X, Y, K, level, vals, dt, worst, poles
+
+    def analytic(point, cap, label, status):
+        """The gain of a point that failed the check, with a certificate built
+        without a solver (:mod:`._gain`, one vertex only): the least candidate
+        that passes the independent check."""
+        if spec.gain_kind is None or len(verts) != 1:
+            return None
+        try:
+            K = np.linalg.solve(_sym(point[0]), np.asarray(point[1]).T).T
+        except np.linalg.LinAlgError:
+            return None
+        name = f"{label}: its gain alone, certificate without a solver"
+        t0 = time.perf_counter()
+        tried = 0
+        for X, vals, level in _gain.candidates(spec.gain_kind, verts, K, known):
+            if cap is not None and level > cap:
+                break
+            tried += 1
+            vals = dict(known, **vals)
+            try:
+                X, K2, worst, poles, rel = _certify(
+                    what, verts, numeric, X, K @ X, vals, margin,
+                    level_to_norm(level), clock,
+                )  # fmt: skip
+            except VerificationError:
+                continue
+            clock.add("verify", time.perf_counter() - t0)
+            steps.append(
+                f"{name}: certified ({tried} candidate(s), relative margin {rel:.2g})"
+            )
+            used["scale"], used["relative"] = None, rel
+            return status, X, K @ X, K2, level, vals, 0.0, worst, poles
+        clock.add("verify", time.perf_counter() - t0)
+        why = (
+            f"none of {tried} candidates passes the check"
+            if tried
+            else "no candidate: the gain does not stabilise the plant, or its "
+            "bound exceeds the cap"
+        )
+        steps.append(f"{name}: not certified, {why}")
+        return None
 
     def by_gain(point, cap, label):
         """The gain of a point that failed the check, certified alone: the LMIs
@@ -396,9 +213,7 @@ def _synthesize(
             return None
         if not np.all(np.isfinite(K)):
             return None
-        if any(
-            np.linalg.eigvals(v["A"] + v["B1"] @ K).real.max() >= 0 for v in verts
-        ):
+        if any(np.linalg.eigvals(v["A"] + v["B1"] @ K).real.max() >= 0 for v in verts):
             return None
         try:
             T = _scaling.closed_loop_coordinates(verts, K, X0)
@@ -445,7 +260,7 @@ def _synthesize(
                 f"relative margin {rel:.2g})"
             )
             used["scale"], used["relative"] = None, rel
-            return prog, X, K @ X, K2, level, vals, dt, worst, poles
+            return prog.prob.status, X, K @ X, K2, level, vals, dt, worst, poles
         return None
 
     def named(label, scale):
@@ -477,7 +292,9 @@ def _synthesize(
                 if exc.value is not None and np.isfinite(exc.value) and exc.value > 0:
                     values.append(float(exc.value))
                 if exc.point is not None:
-                    got = by_gain(exc.point, cap, named(label, scale))
+                    got = analytic(exc.point, cap, named(label, scale), exc.status)
+                    if got is None:
+                        got = by_gain(exc.point, cap, named(label, scale))
                     if got is not None:
                         return got
         if cap is None and values:
@@ -488,22 +305,20 @@ def _synthesize(
                     (False, s) for s in scales
                 ]:
                     goal = "the margin maximised" if widest else "small gains"
+                    label = named(
+                        f"bound fixed {delta:g} above the solver's value, " + goal,
+                        scale,
+                    )
                     try:
-                        return attempt(
-                            level,
-                            solver_options,
-                            named(
-                                f"bound fixed {delta:g} above the solver's value, "
-                                + goal,
-                                scale,
-                            ),
-                            scale,
-                            widest,
-                        )
+                        return attempt(level, solver_options, label, scale, widest)
                     except InfeasibleError:
                         continue
                     except LMIError as exc:
                         last = exc
+                        if exc.point is not None:
+                            got = analytic(exc.point, None, label, exc.status)
+                            if got is not None:
+                                return got
         assert last is not None
         raise last
 
@@ -521,7 +336,7 @@ def _synthesize(
             cap = None
         label = "the optimum" if cap is None else "the requested bound"
         try:
-            prog, X, Y, K, level, vals, dt, worst, poles = ladder(cap, label)
+            status, X, Y, K, level, vals, dt, worst, poles = ladder(cap, label)
         except InfeasibleError:
             raise
         except LMIError as exc:
@@ -544,6 +359,14 @@ def _synthesize(
                     value=reach,
                 ) from None
             raise _no_design(what, asked, exc, steps) from None
+        if spec.gain_kind == "h2" and len(verts) == 1:
+            # the solver's trace Q can exceed its gain's own H2 norm by the solver's
+            # tolerance; the gain's certificate without a solver is then tighter
+            got = analytic((X, Y), level, "tightened", status)
+            if got is not None and got[4] < level:
+                status, X, Y, K, level, vals, _, worst, poles = got
+            else:
+                steps.pop()  # nothing gained: the solver's certificate stands
         extra["solve_time"] = dt
         extra.update(vals)
     except LMIError as exc:
@@ -561,7 +384,7 @@ def _synthesize(
         X=X,
         Y=np.asarray(Y),
         kind=kind,
-        status=prog.prob.status,
+        status=status,
         solver=solver,
         margin=margin,
         worst_lmi_eig=worst,

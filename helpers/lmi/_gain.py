@@ -1,0 +1,213 @@
+"""Certificates of a given gain, built without a solver.
+
+For a fixed gain ``K`` every LMI of :mod:`helpers.lmi` is an analysis
+problem in ``X`` (``Y = K X``), and for one plant (one vertex) its least
+solution is known in closed form:
+
+* H-infinity: with ``gamma`` a little above the closed loop's norm, the
+  stabilising solution of the bounded-real Riccati equation of the dual closed
+  loop (the Schur complement of the LMI), plus ``eps I`` on its right-hand side
+  so that the LMI holds strictly;
+* H2: the controllability Gramian of ``(A + B1 K, [B2, sqrt(eps) I])``, and
+  ``Q = C X C' + eps`` on its diagonal;
+* peak-to-peak: ``X = W / mu`` with ``W`` the Gramian of
+  ``(A + B1 K + lam/2 I, B2)``, the least zeta for each ``mu`` by bisection,
+  and ``mu`` by a golden-section search (the least zeta is convex in ``mu``).
+
+Each candidate is only a proposal: the engine certifies it with the same
+independent check as a solver's point (:func:`helpers.lmi._engine._certify`).
+The candidates are computed in balanced coordinates (:mod:`._scaling`), so
+``eps I`` is relative to the data whatever the units, and mapped back.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+
+import numpy as np
+import scipy.linalg as sla
+
+from . import _scaling
+
+Vertex = dict[str, np.ndarray]
+
+#: Relative steps above the gain's own norm, and the strictness terms, tried in
+#: this order (the first certified candidate wins, so the bound is the least).
+DELTAS = (1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3, 1e-2)
+EPSILONS = (1e-10, 1e-8, 1e-6)
+
+
+def _hurwitz(M: np.ndarray) -> bool:
+    return bool(np.linalg.eigvals(M).real.max() < 0)
+
+
+def _hinf_norm(A, B, C, D) -> float:
+    from ..norms import hinf_norm
+
+    return hinf_norm(A, B, C, D, rtol=1e-10)[0]
+
+
+def _hinf(v: Vertex, K: np.ndarray) -> Iterator[tuple[np.ndarray, dict, float]]:
+    """(X, values, bound) for the H-infinity LMI of ``K``."""
+    Acl, Bw = v["A"] + v["B1"] @ K, v["B2"]
+    Ccl, D = v["C1"] + v["D12"] @ K, v["D11"]
+    nw, nz = D.shape[1], D.shape[0]
+    g0 = _hinf_norm(Acl, Bw, Ccl, D)
+    n = Acl.shape[0]
+    for delta in DELTAS:
+        g = g0 * (1.0 + delta)
+        R = np.block([[-g * np.eye(nw), D.T], [D, -g * np.eye(nz)]])
+        S = -np.linalg.inv(R)
+        S = (S + S.T) / 2
+        S11, S12, S22 = S[:nw, :nw], S[:nw, nw:], S[nw:, nw:]
+        At = Acl + Bw @ S12 @ Ccl
+        q0 = Bw @ S11 @ Bw.T
+        scale = max(float(np.linalg.norm(q0, 2)), np.finfo(float).tiny)
+        for eps in EPSILONS:
+            q = q0 + eps * scale * np.eye(n)
+            try:
+                X = sla.solve_continuous_are(
+                    At.T, Ccl.T, (q + q.T) / 2, -np.linalg.inv(S22)
+                )
+            except (np.linalg.LinAlgError, ValueError):
+                continue
+            X = (X + X.T) / 2
+            if np.all(np.isfinite(X)):
+                yield X, {"gamma": g}, g
+
+
+def _h2(v: Vertex, K: np.ndarray) -> Iterator[tuple[np.ndarray, dict, float]]:
+    """(X, values, trace Q) for the H2 LMIs of ``K``."""
+    Acl, Bw = v["A"] + v["B1"] @ K, v["B2"]
+    Ccl = v["C2"] + v["D22"] @ K
+    n = Acl.shape[0]
+    BB = Bw @ Bw.T
+    scale = max(float(np.linalg.norm(BB, 2)), np.finfo(float).tiny)
+    for eps in EPSILONS:
+        X = sla.solve_continuous_lyapunov(Acl, -(BB + eps * scale * np.eye(n)))
+        X = (X + X.T) / 2
+        CXC = Ccl @ X @ Ccl.T
+        CXC = (CXC + CXC.T) / 2
+        d = np.diag(CXC)
+        floor = max(float(d.max()), np.finfo(float).tiny)
+        for rel in EPSILONS:
+            Q = CXC + rel * np.diag(np.maximum(d, 1e-3 * floor))
+            yield X, {"Q": Q}, float(np.trace(Q))
+
+
+def _least_zeta(X, Ccl, D, mu, lam, hi) -> float:
+    """The least zeta with the second peak-to-peak LMI definite (bisection)."""
+    n, nw, nz = X.shape[0], D.shape[1], D.shape[0]
+    CX = Ccl @ X
+
+    def ok(z: float) -> bool:
+        M = np.block(
+            [
+                [lam * X, np.zeros((n, nw)), CX.T],
+                [np.zeros((nw, n)), (z - mu) * np.eye(nw), D.T],
+                [CX, D, z * np.eye(nz)],
+            ]
+        )
+        d = np.sqrt(np.abs(np.diag(M))) + np.finfo(float).tiny
+        try:
+            np.linalg.cholesky(M / d[:, None] / d[None, :])
+        except np.linalg.LinAlgError:
+            return False
+        return True
+
+    lo = mu
+    if not ok(hi):
+        return np.inf
+    for _ in range(60):
+        mid = np.sqrt(lo * hi) if lo > 0 else hi / 2
+        if ok(mid):
+            hi = mid
+        else:
+            lo = mid
+        if hi <= lo * (1 + 1e-10):
+            break
+    return hi
+
+
+def _l1(
+    v: Vertex, K: np.ndarray, lam: float
+) -> Iterator[tuple[np.ndarray, dict, float]]:
+    """(X, values, zeta) for the peak-to-peak LMIs of ``K`` at ``lam``."""
+    Acl, Bw = v["A"] + v["B1"] @ K, v["B2"]
+    Ccl, D = v["C3"] + v["D32"] @ K, v["D31"]
+    n = Acl.shape[0]
+    As = Acl + 0.5 * lam * np.eye(n)
+    if not _hurwitz(As):
+        return
+    BB = Bw @ Bw.T
+    scale = max(float(np.linalg.norm(BB, 2)), np.finfo(float).tiny)
+    for eps in EPSILONS:
+        W = sla.solve_continuous_lyapunov(As, -(BB + eps * scale * np.eye(n)))
+        W = (W + W.T) / 2
+        # zeta(mu) >= mu; an upper bound: the static gain plus the peak of C W C'
+        big = 1e3 * (
+            1.0
+            + float(np.linalg.norm(D, 2))
+            + float(np.linalg.norm(Ccl @ W @ Ccl.T, 2)) / lam
+        )
+
+        def f(log_mu: float, W=W, big=big) -> float:
+            mu = float(np.exp(log_mu))
+            return _least_zeta(W / mu, Ccl, D, mu, lam, max(big, 4 * mu))
+
+        a, b = np.log(big) - 60.0, np.log(big)
+        r = (np.sqrt(5.0) - 1) / 2
+        c, d = b - r * (b - a), a + r * (b - a)
+        fc, fd = f(c), f(d)
+        for _ in range(80):
+            if fc <= fd:
+                b, d, fd = d, c, fc
+                c = b - r * (b - a)
+                fc = f(c)
+            else:
+                a, c, fc = c, d, fd
+                d = a + r * (b - a)
+                fd = f(d)
+            if b - a < 1e-7:
+                break
+        log_mu = c if fc <= fd else d
+        mu, zeta = float(np.exp(log_mu)), min(fc, fd)
+        if not np.isfinite(zeta):
+            continue
+        for delta in DELTAS:
+            z = zeta * (1.0 + delta)
+            yield W / mu, {"zeta": z, "mu": mu}, z
+
+
+def candidates(
+    kind: str,
+    verts: list[Vertex],
+    K: np.ndarray,
+    known: dict,
+) -> Iterator[tuple[np.ndarray, dict, float]]:
+    """Candidate certificates ``(X, values, level)`` of the gain ``K``, least first.
+
+    ``verts`` must hold one vertex; ``kind`` is ``"hinf"``, ``"h2"`` or
+    ``"l1"`` (``known["lam"]`` for the last). ``X`` is in the caller's
+    coordinates; ``Y = K X``. Nothing is yielded for a gain that does not
+    stabilise the plant (or, for ``"l1"``, not faster than ``lam / 2``).
+    """
+    (v,) = verts
+    if not np.all(np.isfinite(K)) or not _hurwitz(v["A"] + v["B1"] @ K):
+        return
+    tx, tu = _scaling.balance(verts)
+    (w,) = _scaling.apply(verts, tx, tu)
+    Kh = K / tu[:, None] * tx[None, :]  # u_hat = T_u^-1 K T_x x_hat
+    if kind == "hinf":
+        gen = _hinf(w, Kh)
+    elif kind == "h2":
+        gen = _h2(w, Kh)
+    elif kind == "l1":
+        gen = _l1(w, Kh, float(known["lam"]))
+    else:  # pragma: no cover - the engine asks only for these kinds
+        raise ValueError(f"kind must be 'hinf', 'h2' or 'l1'; got {kind!r}")
+    try:
+        for Xh, vals, level in gen:
+            yield Xh * tx[:, None] * tx[None, :], vals, level
+    except (np.linalg.LinAlgError, ValueError, ArithmeticError):
+        return

@@ -319,6 +319,13 @@ def _synthesize(
                             got = analytic(exc.point, None, label, exc.status)
                             if got is not None:
                                 return got
+        if cap is None and spec.gain_kind is not None and len(verts) == 1:
+            K = _gain.riccati_gain(spec.gain_kind, verts, known)
+            if K is not None:
+                n = K.shape[1]
+                got = analytic((np.eye(n), K), None, "the LQR gain", "no solver")
+                if got is not None:
+                    return got
         assert last is not None
         raise last
 

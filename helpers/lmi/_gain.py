@@ -211,3 +211,34 @@ def candidates(
             yield Xh * tx[:, None] * tx[None, :], vals, level
     except (np.linalg.LinAlgError, ValueError, ArithmeticError):
         return
+
+
+_CHANNEL = {"hinf": ("C1", "D12"), "h2": ("C2", "D22"), "l1": ("C3", "D32")}
+
+
+def riccati_gain(kind: str, verts: list[Vertex], known: dict) -> np.ndarray | None:
+    """The LQR gain of the performance channel: a stabilising gain without a solver.
+
+    ``u = K x`` minimising the energy of ``C x + D u`` (with ``D'D`` regularised
+    by ``1e-9`` of its norm), for ``A + sigma I`` with ``sigma`` a little above
+    ``lam / 2`` for ``"l1"`` (so the closed loop decays faster than ``lam/2``),
+    0 otherwise; computed in balanced coordinates. For ``"h2"`` it is the H2
+    optimal gain. None when the Riccati equation has no stabilising solution.
+    """
+    (v,) = verts
+    tx, tu = _scaling.balance(verts)
+    (w,) = _scaling.apply(verts, tx, tu)
+    Cn, Dn = _CHANNEL[kind]
+    A, B, C, D = w["A"], w["B1"], w[Cn], w[Dn]
+    n, nu = B.shape
+    sigma = 0.5 * float(known["lam"]) * (1.0 + 1e-3) if kind == "l1" else 0.0
+    Q, R, S = C.T @ C, D.T @ D, C.T @ D
+    R = R + 1e-9 * max(float(np.linalg.norm(R, 2)), 1.0) * np.eye(nu)
+    Q = Q + 1e-9 * max(float(np.linalg.norm(Q, 2)), 1.0) * np.eye(n)
+    try:
+        P = sla.solve_continuous_are(A + sigma * np.eye(n), B, Q, R, s=S)
+        Kh = -np.linalg.solve(R, B.T @ P + S.T)
+    except (np.linalg.LinAlgError, ValueError):
+        return None
+    K = Kh * tu[:, None] / tx[None, :]  # K = T_u K_hat T_x^-1
+    return K if np.all(np.isfinite(K)) else None

@@ -319,7 +319,12 @@ def _synthesize(
                             got = analytic(exc.point, None, label, exc.status)
                             if got is not None:
                                 return got
-        if cap is None and spec.gain_kind is not None and len(verts) == 1:
+        if (
+            cap is None
+            and spec.gain_kind is not None
+            and len(verts) == 1
+            and (last is None or last.status != cp.USER_LIMIT)  # the caller's limit
+        ):
             K = _gain.riccati_gain(spec.gain_kind, verts, known)
             if K is not None:
                 n = K.shape[1]

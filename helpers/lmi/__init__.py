@@ -61,7 +61,11 @@ spanning more than three decades), in which case it is the plant balanced by
 diagonal state and input scalings (powers of two), which leave every bound
 unchanged. When the first solve is not certified, the ladder tries the other
 scaling, tighter solver tolerances, then the bound fixed 1e-6 to 1e-4 above
-the solver's value with the margin maximised, then with small gains.
+the solver's value with the margin maximised, then with small gains. Every
+point that fails the check has its gain certified alone (:mod:`._gain`: a
+Riccati or Lyapunov certificate without a solver for one plant, an analysis
+SDP in X otherwise); an H2 result is tightened to its gain's own certified
+norm; the last rung for one plant is the LQR gain of the performance channel.
 ``extra["steps"]`` records every rung, ``extra["scaling"]`` the scalings used
 and ``extra["relative_margin"]`` the margin achieved; an exception means that
 no rung gave a certified design, and lists the rungs tried (``exc.steps``).

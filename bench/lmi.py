@@ -406,7 +406,7 @@ def run(
     """Measure; return the rows of ``make bench``'s table and the detail tables
     (Markdown)."""
     repeats = repeats or (1 if quick else 3)
-    plants = (20 if quick else PROPERTY_PLANTS) if plants is None else plants
+    n_property = (20 if quick else PROPERTY_PLANTS) if plants is None else plants
     cap = cap or (3.0 if quick else 6.0)
     sizes = (4, 8, 12, 16) if quick else (4, 8, 12, 16, 24, 32, 48)
     out: list[str] = []
@@ -628,8 +628,8 @@ def run(
                 f"{t['rebuilt'].total / t['parametrized'].total:.2f}×",
             )
         )
-    if plants:
-        prop_rows, prop_detail = property_sweep(plants)
+    if n_property:
+        prop_rows, prop_detail = property_sweep(n_property)
         summary += prop_rows
         out += prop_detail
     say(f"The LMI benchmark took {time.perf_counter() - t_start:.0f} s.")

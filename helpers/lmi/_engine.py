@@ -65,7 +65,7 @@ _TIGHT = {
     }
 }
 #: How far above the solver's (uncertified) value the third rung fixes the bound.
-_BOUND_STEPS = (1e-6, 1e-5, 1e-4)
+_BOUND_STEPS = (1e-6, 1e-5, 1e-4, 1e-3, 1e-2)
 
 
 def _reason(exc: LMIError) -> str:
@@ -297,8 +297,35 @@ def _synthesize(
                         got = by_gain(exc.point, cap, named(label, scale))
                     if got is not None:
                         return got
+        if (
+            cap is None
+            and spec.gain_kind == "hinf"
+            and len(verts) == 1
+            and (last is None or last.status != cp.USER_LIMIT)
+        ):
+            hint = max(values) if values else None
+            for K in _gain.central_gains(verts, hint):
+                n = K.shape[1]
+                got = analytic(
+                    (np.eye(n), K), None, "the Riccati central gain", "no solver"
+                )
+                if got is not None:
+                    return got
+        if (
+            cap is None
+            and spec.gain_kind == "h2"
+            and len(verts) == 1
+            and (last is None or last.status != cp.USER_LIMIT)
+        ):  # the LQR gain is the H2 optimum: before any bound is fixed above a value
+            K = _gain.riccati_gain("h2", verts, known)
+            if K is not None:
+                got = analytic(
+                    (np.eye(K.shape[1]), K), None, "the LQR gain", "no solver"
+                )
+                if got is not None:
+                    return got
         if cap is None and values:
-            best = values[-1]
+            best = max(values)  # unverified values: some may be below the optimum
             for delta in _BOUND_STEPS:
                 level = norm_to_level((1.0 + delta) * best)
                 for widest, scale in [(True, s) for s in scales] + [
@@ -315,8 +342,10 @@ def _synthesize(
                         continue
                     except LMIError as exc:
                         last = exc
-                        if exc.point is not None:
-                            got = analytic(exc.point, None, label, exc.status)
+                        if exc.point is not None:  # its gain, if near the bound
+                            got = analytic(
+                                exc.point, level * (1 + 1e-3), label, exc.status
+                            )
                             if got is not None:
                                 return got
         if (

@@ -242,3 +242,86 @@ def riccati_gain(kind: str, verts: list[Vertex], known: dict) -> np.ndarray | No
         return None
     K = Kh * tu[:, None] / tx[None, :]  # K = T_u K_hat T_x^-1
     return K if np.all(np.isfinite(K)) else None
+
+
+#: How far above the Riccati infimum of gamma the central gains are formed.
+CENTRAL_DELTAS = (1e-6, 1e-5, 1e-4, 1e-3, 1e-2, 1e-1)
+
+
+def _full_information(w: Vertex, gamma: float) -> np.ndarray | None:
+    """The full-information Riccati solution P >= 0 at ``gamma``, or None.
+
+    ``B = [B2, B1]``, ``D = [D11, D12]``, ``R = D'D - diag(gamma^2 I, 0)``:
+    ``A'P + PA + C1'C1 - (PB + C1'D) R^-1 (B'P + D'C1) = 0``, stabilising.
+    """
+    A, C = w["A"], w["C1"]
+    B = np.hstack([w["B2"], w["B1"]])
+    D = np.hstack([w["D11"], w["D12"]])
+    nw = w["B2"].shape[1]
+    R = D.T @ D
+    R[:nw, :nw] -= gamma**2 * np.eye(nw)
+    try:
+        P = sla.solve_continuous_are(A, B, C.T @ C, R, s=C.T @ D)
+    except (np.linalg.LinAlgError, ValueError):
+        return None
+    P = (P + P.T) / 2
+    if not np.all(np.isfinite(P)) or np.linalg.eigvalsh(P).min() < -1e-9 * max(
+        1.0, float(np.abs(P).max())
+    ):
+        return None
+    return P
+
+
+def central_gains(verts: list[Vertex], hint: float | None) -> Iterator[np.ndarray]:
+    """H-infinity central gains a little above the Riccati infimum of gamma.
+
+    The infimum is located by bisection on the existence of the stabilising
+    full-information solution ``P >= 0`` (balanced coordinates); then, for
+    each ``delta`` of :data:`CENTRAL_DELTAS`, the gain ``u = F_u x`` of the
+    full-information law at ``(1 + delta)`` times it. These are proposals for
+    the single-plant H-infinity problem when the solver's points fail the
+    check (near an infimum reached only with unbounded gains, the first
+    deltas give huge gains, the later ones bounded ones): each is certified
+    by :func:`candidates` and the engine's independent check, never trusted.
+    """
+    (v,) = verts
+    tx, tu = _scaling.balance(verts)
+    (w,) = _scaling.apply(verts, tx, tu)
+    nw = w["B2"].shape[1]
+    lo = float(np.linalg.norm(w["D11"], 2)) * (1 + 1e-9) + 1e-300
+    hi = hint if hint is not None and np.isfinite(hint) and hint > lo else 1.0
+    for _ in range(200):  # an upper level where the Riccati solution exists
+        if _full_information(w, hi) is not None:
+            break
+        hi *= 2.0
+    else:
+        return
+    if hint is not None and hint > lo:
+        lo = max(lo, hint / 4.0)
+        while lo > 1e-300 and _full_information(w, lo) is not None:
+            lo /= 2.0
+    for _ in range(60):
+        mid = np.sqrt(lo * hi) if lo > 0 else hi / 2
+        if _full_information(w, mid) is not None:
+            hi = mid
+        else:
+            lo = mid
+        if hi / max(lo, 1e-300) < 1 + 1e-9:
+            break
+    D = np.hstack([w["D11"], w["D12"]])
+    B = np.hstack([w["B2"], w["B1"]])
+    for delta in CENTRAL_DELTAS:
+        g = hi * (1.0 + delta)
+        P = _full_information(w, g)
+        if P is None:
+            continue
+        R = D.T @ D
+        R[:nw, :nw] -= g**2 * np.eye(nw)
+        try:
+            F = -np.linalg.solve(R, B.T @ P + D.T @ w["C1"])
+        except np.linalg.LinAlgError:
+            continue
+        Kh = F[nw:]
+        K = Kh * tu[:, None] / tx[None, :]
+        if np.all(np.isfinite(K)):
+            yield K

@@ -305,12 +305,24 @@ def test_every_failure_is_explained(outcomes):
             assert o.steps and "Tried:" in o.why and "What to try" in o.why, o.why
 
 
-@pytest.mark.xfail(
+_NOT_MET = pytest.mark.xfail(
     strict=True,
-    reason="issue 16 not met: on random plants in random units Clarabel's points "
-    "fail the check on every rung for about 1 design in 3 (see bench/lmi.py)",
+    reason="issue 16 not met: designs with one X for several LMIs (mixed, region, "
+    "polytopic) have no certificate built from a gain, and on some plants of this "
+    "sample no solver point passes the check (see bench/lmi.py)",
 )
-@pytest.mark.parametrize("kind", KINDS)
+
+
+# On this sample H-infinity, H2 and peak-to-peak are all certified; on the larger
+# sweep of bench/lmi.py they are not yet at 99.5 % (ill-conditioned plants), so
+# passing here is not the issue's criterion met.
+@pytest.mark.parametrize(
+    "kind",
+    [
+        k if k in ("hinf", "h2", "l1") else pytest.param(k, marks=_NOT_MET)
+        for k in KINDS
+    ],
+)
 def test_success_rate_per_synthesis(outcomes, kind):
     mine = [o for o in outcomes if o.kind == kind]
     failed = [f"{o.case.label}: {o.why[:300]}" for o in mine if not o.ok]

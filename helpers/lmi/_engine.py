@@ -293,6 +293,20 @@ def _synthesize(
                     values.append(float(exc.value))
                 if exc.point is not None:
                     got = analytic(exc.point, cap, named(label, scale), exc.status)
+                    if got is not None and cap is None and spec.gain_kind == "h2":
+                        # the failed point's gain certified alone: its bound carries
+                        # the certificate's strictness terms; the LQR gain (the H2
+                        # optimum of one plant) may be certified lower
+                        K = _gain.riccati_gain("h2", verts, known)
+                        if K is not None:
+                            alt = analytic(
+                                (np.eye(K.shape[1]), K), got[4],
+                                "the LQR gain, compared", "no solver",
+                            )  # fmt: skip
+                            if alt is not None and alt[4] < got[4]:
+                                got = alt
+                            else:
+                                steps.pop()  # not lower
                     if got is None:
                         got = by_gain(exc.point, cap, named(label, scale))
                     if got is not None:
@@ -408,6 +422,21 @@ def _synthesize(
                 status, X, Y, K, level, vals, _, worst, poles = got
             else:
                 steps.pop()  # nothing gained: the solver's certificate stands
+            if cap is None and status == cp.OPTIMAL_INACCURATE:
+                # an inaccurate optimum may be a little above the true one: the LQR
+                # gain (the H2 optimum of one plant), certified without a solver
+                Kr = _gain.riccati_gain("h2", verts, known)
+                alt = None
+                if Kr is not None:
+                    alt = analytic(
+                        (np.eye(Kr.shape[1]), Kr), level,
+                        "the LQR gain, compared with an inaccurate optimum",
+                        "no solver",
+                    )  # fmt: skip
+                if alt is not None and alt[4] < level:
+                    status, X, Y, K, level, vals, _, worst, poles = alt
+                elif Kr is not None:
+                    steps.pop()  # not lower: the solver's design stands
         extra["solve_time"] = dt
         extra.update(vals)
     except LMIError as exc:

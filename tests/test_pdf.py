@@ -119,9 +119,12 @@ def test_every_chapter_title_is_in_the_text(pdf):
 
 def test_the_contents_give_each_chapter_its_page(pdf):
     pages = _pages_text(pdf)
-    toc = _squeeze(pages[1] + pages[2])  # the contents: pages 2 and 3 at most
+    # The contents (pages 2 and 3 at most), spaces kept: squeezed, a page number
+    # would run into the next entry's chapter number ("... Euler" 7, "2" -> "72").
+    toc = " ".join((pages[1] + pages[2]).translate(_QUOTES).split())
     for title in _titles():
-        m = re.search(re.escape(_squeeze(title)) + r"(\d+)", toc)
+        words = r"\s*".join(re.escape(w) for w in title.translate(_QUOTES).split())
+        m = re.search(words + r"\s*(\d+)\b", toc)
         assert m, f"{title!r}: not in the table of contents with a page number"
         page = int(m.group(1))
         assert 3 <= page <= len(pages), (title, page)
@@ -149,9 +152,12 @@ def test_no_raw_tex_in_the_text(pdf):
 def _html_images() -> tuple[int, list[int]]:
     """(<img> of the single-page HTML build minus the players, frames per animation)."""
     html = SINGLE.read_text(encoding="utf-8")
-    players = html.count('<div class="animation">')
+    # a player: <div class="animation" role="group" aria-label="..."> (the attributes
+    # are helpers.animation's)
+    player = re.compile(r'<div class="animation"[\s>]')
+    players = len(player.findall(html))
     frames = []
-    for block in html.split('<div class="animation">')[1:]:
+    for block in player.split(html)[1:]:
         script = block.split("new Animation", 1)[0]
         frames.append(len(re.findall(r'frames\[\d+\] = "data:image', script)))
     return len(re.findall(r"<img\b", html)) - players, frames

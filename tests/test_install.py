@@ -1,16 +1,19 @@
 """A notebook downloaded from the book runs after the one documented install.
 
-The README and every notebook page (book/_ext/download_note.py) give one command::
+The README and every notebook page (book/_ext/download_note.py, ``INSTALL``) give one
+command, to run in the folder of a clone or an unpacked archive of the repository::
 
-    python3 -m pip install "./control-notebooks[lab]"     # or ... @ git+<URL>
+    python3 -m pip install ".[lab]"
 
 This test does it as a reader would, away from the repository: it copies the
-repository's tracked files (a clone's content) into a temporary folder, creates a NEW
-virtual environment there (no system site packages, nothing from .venv/), runs that
-command in it, and executes a downloaded notebook in another folder with that
-environment's Jupyter. pip resolves every dependency itself, from the package registry
-and pip's own cache (nothing is copied from .venv/); ``--constraint environment.txt``
-only pins the versions to the book's, so that the run is the book's run.
+repository's tracked files (what a clone or an archive holds) into a temporary
+folder, creates a NEW virtual environment (no system site packages, nothing from
+.venv/), puts it first on ``PATH`` as ``activate`` does, and runs exactly that command
+through the shell in the copied folder. pip resolves every dependency itself, from the
+package registry and pip's cache, as it would for the reader (the book's pins of
+environment.txt are not imposed). Then a downloaded notebook, in another folder,
+runs to its end under that environment's Jupyter (``jupyter nbconvert --execute``):
+every cell without an error.
 
 The notebook is chapter 4 (one of the fastest). It is the copy the book's download
 button serves (``_sources/notebooks/...`` of the HTML build) when the book is built,
@@ -22,6 +25,7 @@ from pip's cache: about a minute; the notebook: a few seconds.
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import shutil
 import subprocess
@@ -35,11 +39,31 @@ NOTEBOOK = "04-non-uniqueness.ipynb"
 TIMEOUT = 900  # s, the install on a loaded machine
 
 
+def _documented_command() -> str:
+    spec = importlib.util.spec_from_file_location(
+        "download_note", ROOT / "book" / "_ext" / "download_note.py"
+    )
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.INSTALL
+
+
 def _tracked_files() -> list[str]:
     out = subprocess.run(
         ["git", "ls-files", "-z"], cwd=ROOT, capture_output=True, text=True, check=True
     )
     return [f for f in out.stdout.split("\0") if f]
+
+
+def test_the_readme_and_the_pages_give_the_same_command():
+    command = _documented_command()
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    assert command in readme, f"README.md does not give {command!r}"
+    assert "<URL" not in readme, "README.md still has a placeholder URL"
+    installs = [ln for ln in readme.splitlines() if "pip install" in ln]
+    assert installs and all(command in ln for ln in installs), (
+        f"README.md gives other install commands than {command!r}: {installs}"
+    )
 
 
 @pytest.mark.slow
@@ -58,18 +82,25 @@ def test_a_downloaded_notebook_runs_after_the_documented_install(tmp_path):
 
     venv = tmp_path / "venv"
     subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True)
-    python = venv / "bin" / "python"
     env = {
         k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "VIRTUAL_ENV")
     }
+    # what `source venv/bin/activate` does
+    env["VIRTUAL_ENV"] = str(venv)
+    env["PATH"] = f"{venv / 'bin'}{os.pathsep}{env.get('PATH', '')}"
     env["MPLBACKEND"] = "Agg"
     install = subprocess.run(
-        [str(python), "-m", "pip", "install", "--quiet", "--disable-pip-version-check",
-         "--constraint", str(clone / "environment.txt"), "./control-notebooks[lab]"],
-        cwd=tmp_path, env=env, capture_output=True, text=True, timeout=TIMEOUT,
-    )  # fmt: skip
+        _documented_command(),
+        shell=True,
+        cwd=clone,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=TIMEOUT,
+    )
     assert install.returncode == 0, install.stderr[-3000:]
 
+    python = venv / "bin" / "python"
     work = tmp_path / "downloads"
     work.mkdir()
     served = ROOT / "book" / "_build" / "html" / "_sources" / "notebooks" / NOTEBOOK
@@ -80,9 +111,10 @@ def test_a_downloaded_notebook_runs_after_the_documented_install(tmp_path):
     ).stdout.strip()  # fmt: skip
     assert Path(where).is_relative_to(venv), f"helpers imported from {where}"
     run = subprocess.run(
-        [str(python), "-m", "jupyter", "nbconvert", "--to", "notebook", "--execute",
+        ["jupyter", "nbconvert", "--to", "notebook", "--execute",
          "--ExecutePreprocessor.timeout=300", "--output", "executed.ipynb", NOTEBOOK],
         cwd=work, env=env, capture_output=True, text=True, timeout=TIMEOUT,
     )  # fmt: skip
     assert run.returncode == 0, run.stderr[-3000:]
+    assert shutil.which("jupyter", path=env["PATH"]) == str(venv / "bin" / "jupyter")
     assert (work / "executed.ipynb").stat().st_size > (work / NOTEBOOK).stat().st_size

@@ -23,7 +23,7 @@ EXECUTED     := $(NOTEBOOKS:notebooks/%=$(EXECUTED_DIR)/%)
 RUNNER       := book/_ext/executed_notebooks.py
 HELPERS      := $(wildcard helpers/*.py)
 
-.PHONY: all book executed pdf lint test test-unit test-notebooks test-edits test-lmi-property test-browser test-pdf test-install book-and-browser bench lab clean venv
+.PHONY: all book executed pdf lint test test-unit test-notebooks test-edits test-lmi-property test-browser test-pdf test-install test-print book-and-browser bench lab clean venv
 
 all: test
 
@@ -101,6 +101,13 @@ test-install: $(STAMP)
 
 test-pdf: $(STAMP)
 	$(BIN)/python -m pytest -p no:cacheprovider -m pdf tests
+
+# What a reader of the print and of a downloaded notebook gets: the PDF built and checked,
+# and the documented install in a fresh venv. The install (pip, mostly waiting on files)
+# runs beside the PDF build (Chromium, one core); then the PDF test.
+test-print: $(STAMP)
+	$(MAKE) --no-print-directory -j2 --output-sync=target pdf test-install
+	$(MAKE) --no-print-directory test-pdf
 
 # Benchmarks (not part of `make test`: timings are noisy). One table; BENCH_ARGS=--quick
 # for a short run, --no-clone to skip the fresh-clone timings of make test/book/set-up.

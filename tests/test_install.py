@@ -12,20 +12,21 @@ folder, creates a NEW virtual environment (no system site packages, nothing from
 through the shell in the copied folder. pip resolves every dependency itself, from the
 package registry and pip's cache, as it would for the reader (the book's pins of
 environment.txt are not imposed). Then a downloaded notebook, in another folder,
-runs to its end under that environment's Jupyter (``jupyter nbconvert --execute``):
-every cell without an error.
+runs to its end under that environment's Jupyter (``jupyter nbconvert --execute``, in
+the reader's environment: none of the test's MPLBACKEND or CN_STRICT_CLAIMS): every
+cell runs without an error and draws its figures, as many as the book's page shows.
 
 The notebook is chapter 4 (one of the fastest). It is the copy the book's download
 button serves (``_sources/notebooks/...`` of the HTML build) when the book is built,
 else the committed notebook, which has the same cells.
 
-Cost: a fresh environment with numpy, scipy, cvxpy, sympy, matplotlib and JupyterLab,
-from pip's cache: about a minute; the notebook: a few seconds.
+Cost (measured, warm pip cache, 2 cores): 76 s, nearly all of it the install.
 """
 
 from __future__ import annotations
 
 import importlib.util
+import json
 import os
 import shutil
 import subprocess
@@ -82,13 +83,13 @@ def test_a_downloaded_notebook_runs_after_the_documented_install(tmp_path):
 
     venv = tmp_path / "venv"
     subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True)
-    env = {
-        k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "VIRTUAL_ENV")
-    }
+    # a reader's shell: not the test's (make test-install sets MPLBACKEND=Agg, which
+    # would draw no figure in the notebook, and CN_STRICT_CLAIMS)
+    drop = ("PYTHONPATH", "VIRTUAL_ENV", "MPLBACKEND", "CN_STRICT_CLAIMS")
+    env = {k: v for k, v in os.environ.items() if k not in drop}
     # what `source venv/bin/activate` does
     env["VIRTUAL_ENV"] = str(venv)
     env["PATH"] = f"{venv / 'bin'}{os.pathsep}{env.get('PATH', '')}"
-    env["MPLBACKEND"] = "Agg"
     install = subprocess.run(
         _documented_command(),
         shell=True,
@@ -117,4 +118,23 @@ def test_a_downloaded_notebook_runs_after_the_documented_install(tmp_path):
     )  # fmt: skip
     assert run.returncode == 0, run.stderr[-3000:]
     assert shutil.which("jupyter", path=env["PATH"]) == str(venv / "bin" / "jupyter")
-    assert (work / "executed.ipynb").stat().st_size > (work / NOTEBOOK).stat().st_size
+    executed = _code_cells(work / "executed.ipynb")
+    assert all(c["execution_count"] for c in executed), "a code cell did not run"
+    assert not [
+        o for c in executed for o in c["outputs"] if o["output_type"] == "error"
+    ]
+    # the figures are drawn (the kernel's inline backend), as many as the book shows
+    figures = _figures(executed)
+    assert figures > 0, "the notebook drew no figure"
+    served_figures = _figures(_code_cells(work / NOTEBOOK))
+    if served_figures:  # the served copy is the book's executed notebook
+        assert figures == served_figures, (figures, served_figures)
+
+
+def _code_cells(path: Path) -> list[dict]:
+    nb = json.loads(path.read_text(encoding="utf-8"))
+    return [c for c in nb["cells"] if c["cell_type"] == "code"]
+
+
+def _figures(cells: list[dict]) -> int:
+    return sum("image/png" in o.get("data", {}) for c in cells for o in c["outputs"])

@@ -313,29 +313,19 @@ def _synthesize(
                         return got
         if (
             cap is None
-            and spec.gain_kind == "hinf"
+            and spec.gain_kind in ("hinf", "h2")
             and len(verts) == 1
             and (last is None or last.status != cp.USER_LIMIT)
-        ):
-            hint = max(values) if values else None
-            for K in _gain.central_gains(verts, hint):
-                n = K.shape[1]
-                got = analytic(
-                    (np.eye(n), K), None, "the Riccati central gain", "no solver"
-                )
-                if got is not None:
-                    return got
-        if (
-            cap is None
-            and spec.gain_kind == "h2"
-            and len(verts) == 1
-            and (last is None or last.status != cp.USER_LIMIT)
-        ):  # the LQR gain is the H2 optimum: before any bound is fixed above a value
-            K = _gain.riccati_gain("h2", verts, known)
-            if K is not None:
-                got = analytic(
-                    (np.eye(K.shape[1]), K), None, "the LQR gain", "no solver"
-                )
+        ):  # Riccati gains, before any bound is fixed above an unverified value
+            if spec.gain_kind == "hinf":
+                hint = max(values) if values else None
+                gains = [(K, "the Riccati central gain") for K in
+                         _gain.central_gains(verts, hint)]  # fmt: skip
+            else:  # the LQR gain is the H2 optimum of one plant
+                K = _gain.riccati_gain("h2", verts, known)
+                gains = [] if K is None else [(K, "the LQR gain")]
+            for K, name in gains:
+                got = analytic((np.eye(K.shape[1]), K), None, name, "no solver")
                 if got is not None:
                     return got
         if cap is None and values:

@@ -30,13 +30,22 @@ from dataclasses import dataclass
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+# Headless Chromium for every browser test (the book, the explorers, JupyterLab): no
+# request can leave the machine: names do not resolve, and anything that is not the
+# loopback address goes to a proxy that does not exist. (book/_ext/pdf_book.py, build
+# code, keeps its own copy: the build does not import the tests.)
 ARGS = [
     "--host-resolver-rules=MAP * ~NOTFOUND , EXCLUDE 127.0.0.1",
     "--proxy-server=http://127.0.0.1:9",
     "--disable-background-networking",
     "--disable-component-update",
+    "--disable-sync",
+    "--disable-extensions",
+    "--disable-dev-shm-usage",
     "--disable-gpu",
     "--no-first-run",
+    "--no-default-browser-check",
+    "--no-pings",
     "--disable-quic",
 ]
 

@@ -831,24 +831,10 @@ def _axe_source() -> str:
 async def _visit_all(
     chromium: str, base: str, port: int, pages: list[str]
 ) -> dict[str, Visit]:
+    from lab_session import ARGS as args  # the one list of Chromium's arguments
     from playwright.async_api import async_playwright
 
-    args = [
-        # No request can leave the machine: names do not resolve, and anything that is
-        # not the loopback address goes to a proxy that does not exist.
-        f"--host-resolver-rules=MAP * ~NOTFOUND , EXCLUDE {HOST}",
-        "--proxy-server=http://127.0.0.1:9",
-        "--disable-background-networking",
-        "--disable-component-update",
-        "--disable-sync",
-        "--disable-extensions",
-        "--disable-dev-shm-usage",
-        "--disable-gpu",
-        "--no-first-run",
-        "--no-default-browser-check",
-        "--no-pings",
-        "--disable-quic",
-    ]
+    assert HOST in args[0]  # the loopback address this test serves the book on
     async with async_playwright() as pw:
         browser = await pw.chromium.launch(
             executable_path=chromium, headless=True, args=args

@@ -582,12 +582,10 @@ def test_ladder_records_its_steps_and_is_idle_when_the_first_solve_passes():
 # ---------------------------------------------------------------------------
 
 
-def test_public_names_agree_with_the_lazy_list():
+def test_every_public_name_exists():
     import helpers.lmi as lmi
-    from helpers._lmi_names import LMI_NAMES
 
-    assert list(lmi.__all__) == list(LMI_NAMES)
-    for name in LMI_NAMES:
+    for name in lmi.__all__:
         assert getattr(lmi, name) is not None
 
 

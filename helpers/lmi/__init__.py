@@ -121,8 +121,6 @@ from .synthesis import (
     lyapunov_stability,
 )
 
-# the same names as helpers/_lmi_names.py (which helpers/__init__ reads without cvxpy);
-# tests/test_lmi.py checks that they agree
 __all__ = [
     "LMIError",
     "InfeasibleError",

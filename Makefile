@@ -26,7 +26,7 @@ EXECUTED     := $(NOTEBOOKS:notebooks/%=$(EXECUTED_DIR)/%)
 RUNNER       := book/_ext/executed_notebooks.py
 HELPERS      := $(wildcard helpers/*.py helpers/*/*.py)
 
-.PHONY: all book executed pdf lint test test-unit test-notebooks test-edits test-lmi-property test-browser test-lab test-pdf test-install test-print book-and-browser bench lab clean venv
+.PHONY: all book executed pdf lint test test-unit test-notebooks test-edits test-lmi-property test-browser test-lab test-pdf test-install test-print book-and-browser unit-and-lab bench lab clean venv
 
 all: test
 
@@ -47,16 +47,22 @@ book: $(STAMP)
 	@echo
 	@echo "The book is at file://$(CURDIR)/book/_build/html/index.html"
 
-# Every notebook under nbval (two at a time; the book re-uses these runs), then, side by side
-# on the two cores: the unit tests, [render the book, open every page in headless Chromium],
-# and JupyterLab's Run All (it needs no built book; one kernel at a time, so it fills the
-# core the others leave idle). Each part's output is printed in one piece when it ends.
+# Every notebook under nbval (two at a time; the book re-uses these runs), then two streams
+# side by side on the two cores: [render the book, open every page in headless Chromium]
+# and [the unit tests, then JupyterLab's Run All]. Two streams, not four jobs: with more
+# processes than cores the browser parts slowed down more than the rest gained (warm run
+# 6 min 40 s with four jobs at once, measured in the README). A failing part does not stop
+# the other parts; each part's output is printed in one piece when it ends.
 test: lint test-notebooks
-	$(MAKE) --no-print-directory -j3 --output-sync=target test-unit book-and-browser test-lab
+	$(MAKE) --no-print-directory -j2 --output-sync=target book-and-browser unit-and-lab
 
 book-and-browser: $(STAMP)
 	$(MAKE) --no-print-directory book
 	$(MAKE) --no-print-directory test-browser
+
+unit-and-lab: $(STAMP)
+	@status=0; $(MAKE) --no-print-directory test-unit || status=$$?; \
+	  $(MAKE) --no-print-directory test-lab || status=$$?; exit $$status
 
 executed: $(EXECUTED)
 

@@ -49,6 +49,8 @@ __all__ = [
     "rk4",
     "implicit_euler",
     "richardson_error",
+    "stability_limit",
+    "stable_substeps",
 ]
 
 RHS = Callable[[float, np.ndarray], np.ndarray]
@@ -181,11 +183,148 @@ def _stability_radius(tab: ButcherTableau, theta: float) -> float:
     )
 
 
+def _tableau(method: str | ButcherTableau) -> ButcherTableau:
+    """The tableau of ``method`` (a key of METHODS or a ButcherTableau)."""
+    if isinstance(method, ButcherTableau):
+        return method
+    if not isinstance(method, str):
+        raise ValueError(
+            f"method must be a name or a ButcherTableau; got {type(method).__name__}"
+        )
+    try:
+        return METHODS[method]
+    except KeyError:
+        raise ValueError(
+            f"method must be one of {sorted(METHODS)} or a ButcherTableau; got"
+            f" {method!r}"
+        ) from None
+
+
+def stability_limit(eigenvalues: object, method: str | ButcherTableau = "rk4") -> float:
+    """Largest step h with h·λ in ``method``'s region of absolute stability for every
+    decaying mode λ.
+
+    For a linear (or linearised) model ``dx/dt = A x`` an explicit Runge–Kutta step
+    multiplies a mode ``e^{λt}`` by ``R(hλ)``, the method's stability function; the
+    numerical mode decays, as the exact one does, only while ``|R(hλ)| <= 1``. This
+    returns the largest such h over the eigenvalues with a negative real part (the
+    others grow or oscillate in the model itself, and no step makes them decay).
+
+    Parameters
+    ----------
+    eigenvalues : array_like of complex
+        Eigenvalues of the (linearised) model, 1/s.
+    method : str or ButcherTableau, optional
+        A key of :data:`METHODS` (default ``"rk4"``) or a tableau.
+
+    Returns
+    -------
+    float
+        The step limit, s (to 0.1 %); ``inf`` if no eigenvalue has a negative real
+        part.
+
+    Raises
+    ------
+    ValueError
+        Non-finite eigenvalues, or an unknown method.
+
+    Examples
+    --------
+    RK4 on the real axis is stable for ``h |λ| <= 2.785``, Euler for ``h |λ| <= 2``:
+
+    >>> print(f"{stability_limit([-1.0]):.3f} {stability_limit([-10.0], 'euler'):.3f}")
+    2.785 0.200
+    >>> stability_limit([1.0, 0.0])
+    inf
+    """
+    tab = _tableau(method)
+    lam = np.asarray(eigenvalues, dtype=complex).reshape(-1)
+    if not np.all(np.isfinite(lam)):
+        raise ValueError("eigenvalues must be finite")
+    limits = [
+        _stability_radius(tab, float(np.angle(lv))) / abs(lv)
+        for lv in lam
+        if lv.real < 0
+    ]
+    return min(limits) if limits else float("inf")
+
+
+def stable_substeps(
+    h: float,
+    eigenvalues: object,
+    *,
+    method: str | ButcherTableau = "rk4",
+    fraction: float = 0.8,
+) -> int:
+    """Fewest equal steps per interval ``h`` that keep the step within ``fraction`` of
+    :func:`stability_limit` for ``eigenvalues``.
+
+    Use it with ``substeps=`` of :func:`helpers.simulation.integrate_piecewise` (or
+    of :func:`helpers.quadcopter.simulate_state_feedback`) to keep the output grid
+    ``h`` of a chapter while a stiffer design (faster poles) gets a smaller step.
+
+    Parameters
+    ----------
+    h : float
+        Interval of the output grid, s.
+    eigenvalues : array_like of complex
+        Poles of the (linearised) closed loop, 1/s.
+    method : str or ButcherTableau, optional
+        Default ``"rk4"``.
+    fraction : float, optional
+        Share of the stability limit the step may use, in (0, 1] (default 0.8: the
+        poles of the nonlinear flight move away from those of the linearisation).
+
+    Returns
+    -------
+    int
+        ``max(1, ceil(h / (fraction * limit)))``; 1 when nothing limits the step.
+
+    Raises
+    ------
+    ValueError
+        ``h`` not positive, ``fraction`` outside (0, 1], bad eigenvalues or method.
+
+    Examples
+    --------
+    >>> stable_substeps(0.01, [-94.0]), stable_substeps(0.01, [-390.0])
+    (1, 2)
+    """
+    if not (np.isfinite(h) and h > 0):
+        raise ValueError(f"h must be a positive step, s; got {h!r}")
+    if not 0 < fraction <= 1:
+        raise ValueError(f"fraction must lie in (0, 1]; got {fraction!r}")
+    limit = stability_limit(eigenvalues, method)
+    return max(1, int(np.ceil(h / (fraction * limit)))) if np.isfinite(limit) else 1
+
+
+def _jacobian_eigenvalues(f: RHS, t: float, x: np.ndarray, row: int = 0) -> np.ndarray:
+    """Eigenvalues of the finite-difference Jacobian of f at x; for a batch, of batch
+    member ``row`` (f gets the whole batch, as in a step: only that row is moved)."""
+    y = np.asarray(x, dtype=float)
+    pick = (lambda a: a) if y.ndim == 1 else (lambda a: a[row])
+    f0 = pick(np.asarray(f(t, y), dtype=float))
+    n = f0.size
+    J = np.empty((n, n))
+    for j in range(n):
+        d = 1e-7 * max(1.0, abs(pick(y)[j]))
+        yp = y.copy()
+        pick(yp)[j] += d
+        J[:, j] = (pick(np.asarray(f(t, yp), dtype=float)) - f0) / d
+    return np.linalg.eigvals(J)
+
+
 def _step_advice(
-    f: RHS | None, tab: ButcherTableau | None, t: float, h: float, x: np.ndarray
+    f: RHS | None,
+    tab: ButcherTableau | None,
+    t: float,
+    h: float,
+    x: np.ndarray,
+    row: int = 0,
 ) -> str:
     """What to try, from the Jacobian of f at the last finite state (best effort)."""
-    size = float(np.nanmax(np.abs(x))) if x is not None and np.size(x) else np.nan
+    member = x if x is None or np.ndim(x) < 2 else x[row]
+    size = float(np.nanmax(np.abs(member))) if np.size(member) else np.nan
     fallback = (
         "the solution blew up"
         + (
@@ -199,32 +338,12 @@ def _step_advice(
     if f is None or tab is None:
         return fallback
     try:
-        row = x
-        if x.ndim == 2:  # the first batch row (kept as a batch of one for f)
-            row = x[:1]
-        y = np.asarray(row, dtype=float)
-        f0 = np.asarray(f(t, y), dtype=float).reshape(-1)
-        n = f0.size
-        J = np.empty((n, n))
-        flat = y.reshape(-1)
-        for j in range(n):
-            d = 1e-7 * max(1.0, abs(flat[j]))
-            yp = flat.copy()
-            yp[j] += d
-            J[:, j] = (
-                np.asarray(f(t, yp.reshape(y.shape)), float).reshape(-1) - f0
-            ) / d
-            lam = np.linalg.eigvals(J)
+        lam = _jacobian_eigenvalues(f, t, x, row)
     except Exception:  # noqa: BLE001 - advice only; the error itself is raised anyway
         return fallback
     if not np.all(np.isfinite(lam)):
         return fallback
-    limits = [
-        _stability_radius(tab, float(np.angle(lv))) / abs(lv)
-        for lv in lam
-        if lv.real < 0 and abs(lv) > 0
-    ]
-    h_max = min(limits) if limits else np.inf
+    h_max = stability_limit(lam, tab)
     grow = float(lam.real.max())
     if h > h_max:
         fast = lam[np.argmax(np.abs(lam))]
@@ -267,10 +386,9 @@ def _nonfinite(
         if rows is not None
         else ""
     )
-    if last is not None and rows is not None and rows.size:
-        last = last[rows[:1]]  # diagnose a row that blew up
+    row = int(rows[0]) if rows is not None and rows.size else 0  # one that blew up
     advice = (
-        _step_advice(f, tab, float(t[k - 1]), float(t[k] - t[k - 1]), last)
+        _step_advice(f, tab, float(t[k - 1]), float(t[k] - t[k - 1]), last, row)
         if (last is not None)
         else _step_advice(None, None, 0.0, 0.0, x)
     )
@@ -322,20 +440,7 @@ def explicit_rk(
     >>> bool(abs(X[-1, 0] - np.exp(-1.0)) < 1e-6)
     True
     """
-    if isinstance(method, str):
-        try:
-            tab = METHODS[method]
-        except KeyError:
-            raise ValueError(
-                f"method must be one of {sorted(METHODS)} or a ButcherTableau; got"
-                f" {method!r}"
-            ) from None
-    elif isinstance(method, ButcherTableau):
-        tab = method
-    else:
-        raise ValueError(
-            f"method must be a name or a ButcherTableau; got {type(method).__name__}"
-        )
+    tab = _tableau(method)
     tt = check_time_grid(t)
     x = _check_x0(x0)
     X = np.empty((tt.size,) + x.shape, dtype=x.dtype)

@@ -25,7 +25,13 @@ import numpy as np
 
 from .integrators import rk4
 
-__all__ = ["closed_loop", "breakpoints_of", "grid_segments", "integrate_piecewise"]
+__all__ = [
+    "closed_loop",
+    "breakpoints_of",
+    "grid_segments",
+    "integrate_piecewise",
+    "refine",
+]
 
 
 def closed_loop(
@@ -109,6 +115,7 @@ def integrate_piecewise(
     s0: np.ndarray,
     t: np.ndarray,
     sources: Mapping[str, object],
+    substeps: int = 1,
 ) -> np.ndarray:
     """:func:`helpers.rk4` on each segment of ``t`` between the inputs' breakpoints.
 
@@ -128,6 +135,12 @@ def integrate_piecewise(
         Time grid, s; it must contain every breakpoint inside the horizon.
     sources : mapping
         Name (for error messages) -> input; see :func:`grid_segments`.
+    substeps : int, optional
+        RK4 steps per interval of ``t`` (default 1): each interval is split into
+        ``substeps`` equal steps and the state is returned at the points of ``t``
+        only. A closed loop whose fastest mode needs a smaller step than the output
+        grid (see :func:`helpers.integrators.stability_limit`) is integrated with
+        this, on the same output grid.
 
     Returns
     -------
@@ -136,7 +149,7 @@ def integrate_piecewise(
     Raises
     ------
     ValueError
-        A breakpoint off the grid.
+        A breakpoint off the grid; ``substeps`` not a positive integer.
     NonFiniteStateError
         The state blew up (numpy's overflow warnings are silenced meanwhile).
 
@@ -155,6 +168,7 @@ def integrate_piecewise(
     >>> float(X[-1, 0])
     0.5
     """
+    n_sub = _check_substeps(substeps)
     S = np.empty((t.size,) + s0.shape)
     S[0] = s0
     # a state that blows up is reported by rk4's NonFiniteStateError (with its
@@ -162,5 +176,33 @@ def integrate_piecewise(
     with np.errstate(over="ignore", invalid="ignore"):
         for a, b in grid_segments(t, sources):
             f = make_f(_clipped_clock(t[a], t[b]))
-            S[a : b + 1] = rk4(f, S[a], t[a : b + 1])
+            S[a : b + 1] = rk4(f, S[a], refine(t[a : b + 1], n_sub))[::n_sub]
     return S
+
+
+def _check_substeps(substeps: object) -> int:
+    """``substeps`` as a positive int, or a ValueError that says what it must be."""
+    if isinstance(substeps, bool) or not isinstance(substeps, (int, np.integer)):
+        raise ValueError(
+            f"substeps must be a positive integer (RK4 steps per grid interval); got "
+            f"{substeps!r}"
+        )
+    if substeps < 1:
+        raise ValueError(f"substeps must be at least 1; got {substeps}")
+    return int(substeps)
+
+
+def refine(t: np.ndarray, substeps: int) -> np.ndarray:
+    """The grid ``t`` with every interval split into ``substeps`` equal steps
+    (``refine(t, k)[::k]`` is ``t``).
+
+    Examples
+    --------
+    >>> refine(np.array([0.0, 1.0, 3.0]), 2)
+    array([0. , 0.5, 1. , 2. , 3. ])
+    """
+    if substeps == 1:
+        return t
+    frac = np.arange(substeps) / substeps
+    inner = (t[:-1, None] + np.diff(t)[:, None] * frac).reshape(-1)
+    return np.append(inner, t[-1])

@@ -427,6 +427,13 @@ _LAYOUT_JS = r"""
 _AXE_JS = r"""
 async ({mode, all}) => {
   const root = document.documentElement;
+  // the colours of the mode itself, not of a transition into it: the theme animates
+  // some colours (the search button's, 0.3 s), and on a fast machine axe would read
+  // them half-way
+  const still = document.createElement("style");
+  still.textContent = "*, *::before, *::after { transition: none !important;"
+    + " animation: none !important; }";
+  document.head.append(still);
   root.dataset.theme = mode;
   root.dataset.mode = mode;
   await new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)));
@@ -484,6 +491,7 @@ async ({mode, all}) => {
     options.runOnly = {type: "rule", values: ["color-contrast", "link-in-text-block"]};
   }
   const r = await axe.run(document, options);
+  still.remove();
   return {mode, all, texts, checked: reps.size, version: axe.version,
           violations: r.violations.map(v => ({id: v.id, impact: v.impact, help: v.help,
             nodes: v.nodes.map(n => n.target.join(" ") + " :: "

@@ -270,3 +270,38 @@ def test_deterministic():
     a = implicit_euler(lambda t, x: np.sin(x) - x**3, [[0.3, 0.2], [1.0, -1.0]], t)
     b = implicit_euler(lambda t, x: np.sin(x) - x**3, [[0.3, 0.2], [1.0, -1.0]], t)
     assert np.array_equal(a, b)
+
+
+def test_substeps_return_the_finer_solution_on_the_output_grid():
+    # integrate_piecewise(substeps=k): k RK4 steps per output interval. Against the
+    # exact solution (expm): the error at the output points falls like k^-4, and the
+    # values are those of rk4 on the refined grid, at the output points.
+    from helpers.integrators import stability_limit
+    from helpers.simulation import integrate_piecewise, refine
+
+    prob = OSCILLATOR
+    t = np.linspace(0.0, prob.t_end, 11)  # h = 0.3 s
+    ref = prob.exact(t)
+
+    def make_f(clock):
+        return prob.f
+
+    errs = [
+        np.abs(integrate_piecewise(make_f, prob.x0, t, {}, substeps=k) - ref).max()
+        for k in (1, 4)
+    ]
+    assert 100 < errs[0] / errs[1] < 400, errs  # 4^4 = 256
+    X4 = integrate_piecewise(make_f, prob.x0, t, {}, substeps=4)
+    assert np.array_equal(X4, rk4(prob.f, prob.x0, refine(t, 4))[::4])
+    # a mode faster than the output grid: blows up at substeps 1, not with the
+    # substeps that bring the step within stability_limit
+    A = np.array([[-1000.0, 0.0], [0.0, -1.0]])
+    t = np.linspace(0.0, 2.0, 201)  # h = 0.01 s, h * 1000 = 10 > 2.785
+    with np.errstate(all="ignore"), pytest.raises(NonFiniteStateError):
+        integrate_piecewise(lambda c: lambda tt, x: A @ x, np.ones(2), t, {})
+    k = int(np.ceil(0.01 / stability_limit(np.diag(A))))
+    X = integrate_piecewise(lambda c: lambda tt, x: A @ x, np.ones(2), t, {}, k)
+    assert k == 4 and abs(X[-1, 1] - np.exp(-2.0)) < 1e-6 and abs(X[-1, 0]) < 1e-6
+    for bad in (0, 1.5, True):
+        with pytest.raises(ValueError, match="substeps"):
+            integrate_piecewise(make_f, prob.x0, t, {}, substeps=bad)

@@ -478,9 +478,13 @@ def quoted_numbers() -> dict[str, list[str]]:
             f"{ours.hinf:.5f}",
             f"{control.norm(closed_loop(K), 'inf'):.5f}",
         ]
+        # The H-infinity design fixes only its H-infinity norm; its H2 norm depends on
+        # the solver's point (7.89302 on an Intel Xeon, 7.89306 on an AMD EPYC), so the
+        # appendix quotes it to 4 digits. Both columns use the same gain.
+        digits = 3 if key == "H∞ design" else 5
         out[f"chapter 14, {key}: ‖T‖₂"] = [
-            f"{ours.h2:.5f}",
-            f"{control.norm(closed_loop(K, h2=True), 2):.5f}",
+            f"{ours.h2:.{digits}f}",
+            f"{control.norm(closed_loop(K, h2=True), 2):.{digits}f}",
         ]
     return out
 

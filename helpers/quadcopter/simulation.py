@@ -378,6 +378,7 @@ def simulate_state_feedback(
     u_eq: object = None,
     omega_max: float | None = None,
     plant_params: object = None,
+    substeps: int = 1,
 ) -> ClosedLoopResponse:
     """Simulate ``u = u_eq + K (x - x_eq)`` on the nonlinear quadcopter with
     :func:`helpers.rk4`.
@@ -392,8 +393,11 @@ def simulate_state_feedback(
         or a gain computed from the time (s) and the absolute state (12,) or
         (m, 12) at every stage, returning (4, 12) or (m, 4, 12).
     t : array_like, shape (N,)
-        Time grid, s (e.g. ``scenario.time_grid(0.005)``). The step must
-        resolve the fastest closed-loop pole: RK4 needs ``h |lambda| < 2.78``.
+        Time grid, s (e.g. ``scenario.time_grid(0.005)``): the result is given at
+        these times. The RK4 step (the grid's step divided by ``substeps``) must
+        resolve the fastest closed-loop pole: on the real axis RK4 needs
+        ``h |lambda| < 2.78`` (:func:`helpers.integrators.stability_limit` gives the
+        limit for complex poles).
     x0 : array_like, shape (12,) or (m, 12), optional
         Initial absolute state (default ``x_eq``).
     w : callable ``w(t)``, :class:`GustScenario`, or a list of them, optional
@@ -414,6 +418,9 @@ def simulate_state_feedback(
         mismatch; a time-varying mass). Default ``params``. A list gives one
         plant per batch member (e.g. constant-mass and payload-drop flights in
         one run).
+    substeps : int, optional
+        RK4 steps per interval of ``t`` (default 1), for a closed loop faster than
+        the output grid: the state is still returned on ``t``.
 
     Returns
     -------
@@ -423,7 +430,8 @@ def simulate_state_feedback(
     Raises
     ------
     DimensionError, ValueError
-        Bad shapes, a bad grid, breakpoints off the grid.
+        Bad shapes, a bad grid, breakpoints off the grid, substeps not a positive
+        integer.
     NonFiniteStateError
         The simulation blew up (the message names the step).
 
@@ -517,7 +525,7 @@ def simulate_state_feedback(
         return f
 
     sources = {"w": w, "plant_params": plant, "u_eq": u_eq, "K": K}
-    X = _integrate(make_f, x_init, tt, sources)
+    X = _integrate(make_f, x_init, tt, sources, substeps)
     lead = X.shape[1:-1]
     if K_const is not None and not callable(u_eq):
         U_eq = np.broadcast_to(ueq(0.0), X.shape[:-1] + (4,)).copy()

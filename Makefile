@@ -26,7 +26,7 @@ EXECUTED     := $(NOTEBOOKS:notebooks/%=$(EXECUTED_DIR)/%)
 RUNNER       := book/_ext/executed_notebooks.py
 HELPERS      := $(wildcard helpers/*.py helpers/*/*.py)
 
-.PHONY: all book executed pdf lint test test-unit test-notebooks test-edits test-lmi-property test-browser test-lab test-pdf test-install test-print book-and-browser unit-and-lab bench lab clean venv
+.PHONY: all book executed pdf lint test test-unit test-notebooks test-edits test-lmi-property test-browser test-lab test-pdf test-install test-print print-check book-and-browser unit-and-lab bench lab clean venv
 
 all: test
 
@@ -48,8 +48,9 @@ book: $(STAMP)
 	@echo "The book is at file://$(CURDIR)/book/_build/html/index.html"
 
 # Every notebook under nbval (two at a time; the book re-uses these runs), then two streams
-# side by side on the two cores: [render the book, open every page in headless Chromium]
-# and [the unit tests, then JupyterLab's Run All]. Two streams, not four jobs: with more
+# side by side on the two cores: [render the book, open every page in headless Chromium,
+# the PDF (printed again only if a source changed) and its test] and [the unit tests, then
+# JupyterLab's Run All]. Two streams, not four jobs: with more
 # processes than cores the browser parts slowed down more than the rest gained (warm run
 # 6 min 40 s with four jobs at once, measured in the README). A failing part does not stop
 # the other parts; each part's output is printed in one piece when it ends.
@@ -59,6 +60,7 @@ test: lint test-notebooks
 book-and-browser: $(STAMP)
 	$(MAKE) --no-print-directory book
 	$(MAKE) --no-print-directory test-browser
+	$(MAKE) --no-print-directory print-check
 
 unit-and-lab: $(STAMP)
 	@status=0; $(MAKE) --no-print-directory test-unit || status=$$?; \
@@ -104,12 +106,33 @@ test-lab: $(STAMP)
 
 # The whole book as one PDF (book/_ext/pdf_book.py): the single-page HTML build, printed
 # by headless Chromium. Its own build directory, so it can run beside `make book`.
-PDF_DIR := book/_build/pdf
-pdf: $(STAMP)
+# Remade when a source changed: the notebooks, helpers/, the book's pages and extensions,
+# the environment. (Not on the executed copies' dates: nbval rewrites them on every
+# `make test`, from the same sources, and printing 535 pages takes Chromium about 100 s.)
+PDF_DIR      := book/_build/pdf
+PDF          := $(PDF_DIR)/control-notebooks.pdf
+BOOK_SOURCES := $(NOTEBOOKS) $(HELPERS) $(RUNNER) \
+  $(wildcard book/*.md book/*.yml book/*.bib book/_static/* book/_ext/*.py)
+pdf: $(PDF)
+
+$(PDF): $(BOOK_SOURCES) $(STAMP)
 	$(MAKE) --no-print-directory -j$(JOBS) executed
 	$(BIN)/jupyter-book build --builder singlehtml --warningiserror --keep-going \
 	  --path-output $(PDF_DIR) book
-	$(BIN)/python book/_ext/pdf_book.py $(PDF_DIR)/_build/singlehtml $(PDF_DIR)/control-notebooks.pdf
+	$(BIN)/python book/_ext/pdf_book.py $(PDF_DIR)/_build/singlehtml $@
+
+# The PDF, made if a source changed, and its test; `make test` runs this when Chromium
+# is there (as for the browser tests; without it, a note, or a failure under
+# CN_REQUIRE_BROWSER=1).
+print-check: $(STAMP)
+	@if command -v chromium >/dev/null 2>&1 || test -x "$$CN_CHROMIUM"; then \
+	  $(MAKE) --no-print-directory pdf && $(MAKE) --no-print-directory test-pdf; \
+	elif [ "$$CN_REQUIRE_BROWSER" = 1 ]; then \
+	  echo "print-check: Chromium not found, the PDF cannot be built (CN_REQUIRE_BROWSER=1)"; \
+	  exit 1; \
+	else \
+	  echo "print-check: Chromium not found, the PDF is neither built nor checked"; \
+	fi
 
 # A downloaded notebook runs after the one documented install, in a fresh venv.
 test-install: $(STAMP)
@@ -118,9 +141,10 @@ test-install: $(STAMP)
 test-pdf: $(STAMP)
 	$(BIN)/python -m pytest -p no:cacheprovider -m pdf tests
 
-# What a reader of the print and of a downloaded notebook gets: the PDF built and checked,
-# and the documented install in a fresh venv. The install (pip, mostly waiting on files)
-# runs beside the PDF build (Chromium, one core); then the PDF test.
+# What a reader of the print and of a downloaded notebook gets: the PDF built (if a source
+# changed) and checked, and the documented install in a fresh venv. The install (pip,
+# mostly waiting on files) runs beside the PDF build (Chromium, one core); then the PDF
+# test. `make test` checks the PDF too; `.ci/run` runs `make test-install` after it.
 test-print: $(STAMP)
 	$(MAKE) --no-print-directory -j2 --output-sync=target pdf test-install
 	$(MAKE) --no-print-directory test-pdf

@@ -7,8 +7,10 @@ set-up.
   a temporary directory): the cold set-up (``make venv``: a new ``.venv`` from
   ``environment.txt`` with pip's cache disabled, so every package comes from the
   registry), then ``make test`` with that warm ``.venv`` (what CI runs, without
-  the set-up), then ``make book`` from an empty ``book/_build`` (every notebook
-  executed and the book rendered), then ``make book`` again with nothing changed.
+  the set-up; it prints the PDF), ``make test`` again with nothing changed (the
+  brief's "warm" run), then ``make book`` from an empty ``book/_build`` (every
+  notebook executed and the book rendered), then ``make book`` again with nothing
+  changed.
 
 Run alone with ``.venv/bin/python bench/book.py [--no-clone]``.
 """
@@ -30,6 +32,7 @@ from bench.notebook_times import run as run_notebook  # noqa: E402
 
 NOTEBOOK_TARGET = 20.0  # s
 MAKE_TARGET = 180.0  # s
+WARM_TEST_TARGET = 300.0  # s, the brief's budget for a warm `make test` on 2 cores
 
 
 def _timed(cmd: list[str], cwd: Path, env: dict[str, str] | None = None) -> float:
@@ -99,6 +102,7 @@ def clone_timings() -> tuple[list[Row], list[str]]:
             os.environ, CN_REQUIRE_BROWSER=os.environ.get("CN_REQUIRE_BROWSER", "1")
         )
         t_test = _timed(["make", "test"], clone, env)
+        t_warm = _timed(["make", "test"], clone, env)
         shutil.rmtree(clone / "book" / "_build")
         t_book = _timed(["make", "book"], clone, env)
         t_again = _timed(["make", "book"], clone, env)
@@ -111,6 +115,13 @@ def clone_timings() -> tuple[list[Row], list[str]]:
             f"{t_test:.0f} s",
             target=f"≤ {MAKE_TARGET:.0f} s",
             met=t_test <= MAKE_TARGET,
+        ),
+        Row(
+            "book",
+            "`make test` again, nothing changed (warm: the brief's budget)",
+            f"{t_warm:.0f} s",
+            target=f"≤ {WARM_TEST_TARGET:.0f} s",
+            met=t_warm <= WARM_TEST_TARGET,
         ),
         Row(
             "book",

@@ -620,7 +620,12 @@ def test_the_books_plants_take_the_unscaled_path():
     A, B1, B2 = linearize_hover(p)
     ch = performance_channels(p)
     res = hinf_state_feedback(A, B1, B2, ch.C1, ch.D11, ch.D12)
-    assert res.extra["scaling"] == {"state": None, "input": None, "up_front": False}
+    assert res.extra["scaling"] == {
+        "state": None,
+        "input": None,
+        "output": 1.0,
+        "up_front": False,
+    }
     assert res.extra["steps"] == (
         "the optimum: certified (solver status 'optimal', relative margin "
         f"{res.extra['relative_margin']:.2g})",
@@ -644,6 +649,33 @@ def test_a_badly_scaled_plant_is_balanced_first_and_certified_on_the_original():
     assert _hurwitz(A + B1 @ res.K)
     assert h2_norm(A + B1 @ res.K, B2, C + D @ res.K) <= res.norm * (1 + 1e-9)
     assert res.norm == pytest.approx(h2_optimum(p)[0], rel=1e-4)
+
+
+@pytest.mark.parametrize("kind", ["hinf", "h2", "l1"])
+def test_large_output_weights_are_scaled_and_the_bound_scales_with_them(kind):
+    # z weighted by 1e4: every closed-loop norm is 1e4 times the unweighted one, so
+    # the optimum is; the solve runs with the output scaled back near 1 (recorded)
+    p = PLANTS[1]
+    nz, nw = p.C.shape[0], p.B2.shape[1]
+    D11 = np.zeros((nz, nw))
+
+    def design(w):
+        C, D = w * p.C, w * p.D
+        if kind == "hinf":
+            return hinf_state_feedback(p.A, p.B1, p.B2, C, D11, D)
+        if kind == "h2":
+            return h2_state_feedback(p.A, p.B1, p.B2, C, D)
+        return l1_state_feedback(p.A, p.B1, p.B2, C, D11, D, 0.5)
+
+    ref, big = design(1.0), design(1e4)
+    assert "outputs x 2^-1" in big.extra["steps"][0]  # 2^-13 or 2^-14: 1e4 ref.norm
+    assert big.norm == pytest.approx(1e4 * ref.norm, rel=1e-4)
+    Acl, Ccl = p.A + p.B1 @ big.K, 1e4 * (p.C + p.D @ big.K)
+    assert _hurwitz(Acl)
+    if kind == "h2":
+        assert h2_norm(Acl, p.B2, Ccl) <= big.norm * (1 + 1e-9)
+    if kind == "hinf":
+        assert not hamiltonian_has_axis_eig(Acl, p.B2, Ccl, D11, big.norm)
 
 
 def test_the_check_is_relative_but_never_accepts_an_indefinite_block():

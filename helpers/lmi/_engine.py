@@ -53,6 +53,18 @@ class _Spec:
     #: "hinf", "h2" or "l1" when a gain's certificate has a closed form
     #: (:mod:`._gain`, one vertex); None for the designs with one X for several LMIs
     gain_kind: str | None = None
+    #: the performance channel whose output may be scaled ("hinf", "h2", "l1";
+    #: :class:`_scaling.Scale`), None when the LMIs do not map (one X, two channels)
+    channel: str | None = None
+    #: for a design with one X for several LMIs (one vertex): ``parts(K, known)``
+    #: gives ``[(numeric_i, candidates_i)]``, one certificate of the gain per bound
+    #: (each its own X), and ``combine(found, K)``, which returns ``(values,
+    #: level, note)`` from the certified parts, or None when they do not make a
+    #: design (a cap exceeded, a pole outside a region)
+    parts: Callable[..., tuple[list, Callable]] | None = None
+    #: the channel whose LQR gain is the ladder's last rung when ``gain_kind`` is
+    #: None (one vertex; certified through ``parts``)
+    last_gain: str | None = None
 
 
 #: Tighter Clarabel tolerances for the second rung of the ladder.
@@ -120,26 +132,34 @@ def _synthesize(
     tight = dict(_TIGHT.get(solver, {}), **solver_options)
     known = dict(known or {})  # values the numeric check needs besides the solver's
 
-    bal = _scaling.balance(verts)
-    up_front = _scaling.badly_scaled(*bal)
+    bal = _first_scale(spec, known)
+    up_front = bal.out != 1.0 or _scaling.badly_scaled(bal.tx, bal.tu)
     # the first solve: unscaled, unless the data are badly scaled; the other
     # scaling (if it differs) is a rung of the ladder
     first_scale = bal if up_front else None
     scales = [first_scale]
-    if not _scaling.trivial(*bal):
+    if bal.out != 1.0 or not _scaling.trivial(bal.tx, bal.tu):
         scales.append(None if up_front else bal)
     used: dict[str, Any] = {}
 
     def attempt(cap, options, label, scale, widest=False):
-        vs = verts if scale is None else _scaling.apply(verts, *scale)
-        prog = _program(dims, build, vs, margin, cap, clock, widest)
+        vs = verts if scale is None else scale.apply(verts)
+        cap_s = cap if scale is None or cap is None else scale.level(cap)
+        prog = _program(dims, build, vs, margin, cap_s, clock, widest)
         try:
-            X, Y, level, vals, dt = _run(
-                prog, solver, options, what, clock, level_to_norm
-            )
+            try:
+                X, Y, level, vals, dt = _run(
+                    prog, solver, options, what, clock, level_to_norm
+                )
+            except LMIError as exc:
+                if scale is not None and exc.value is not None:  # the caller's units
+                    exc.value = level_to_norm(
+                        scale.level_back(norm_to_level(exc.value))
+                    )
+                raise
             vals = dict(known, **vals)
             if scale is not None:
-                X, Y = _scaling.unscale(X, Y, *scale)
+                X, Y, vals, level = scale.unscale(X, Y, vals, level)
             X, K, worst, poles, rel = _certify(
                 what, verts, numeric, X, Y, vals, margin, level_to_norm(level), clock
             )
@@ -161,42 +181,62 @@ def _synthesize(
 
     def analytic(point, cap, label, status):
         """The gain of a point that failed the check, with a certificate built
-        without a solver (:mod:`._gain`, one vertex only): the least candidate
-        that passes the independent check."""
-        if spec.gain_kind is None or len(verts) != 1:
+        without a solver (:mod:`._gain`, one vertex only): for each part of the
+        claim (one, or each bound of a design with one X for several LMIs,
+        ``spec.parts``), the least candidate that passes the independent check."""
+        if len(verts) != 1 or (spec.gain_kind is None and spec.parts is None):
             return None
         try:
             K = np.linalg.solve(_sym(point[0]), np.asarray(point[1]).T).T
         except np.linalg.LinAlgError:
             return None
+        if spec.parts is not None:
+            parts, combine = spec.parts(K, known)
+        else:
+            parts = [(numeric, _gain.candidates(spec.gain_kind, verts, K, known))]
+            combine = _first_part
         name = f"{label}: its gain alone, certificate without a solver"
         t0 = time.perf_counter()
-        tried = 0
-        for X, vals, level in _gain.candidates(spec.gain_kind, verts, K, known):
-            if cap is not None and level > cap:
+        tried, found = 0, []
+        for num, cands in parts:
+            for X, vals, level in cands:
+                if cap is not None and len(parts) == 1 and level > cap:
+                    break
+                tried += 1
+                vals = dict(known, **vals)
+                try:
+                    X, K2, worst, poles, rel = _certify(
+                        what, verts, num, X, K @ X, vals, margin,
+                        level_to_norm(level), clock,
+                    )  # fmt: skip
+                except VerificationError:
+                    continue
+                found.append((X, vals, level, worst, poles, rel))
                 break
-            tried += 1
-            vals = dict(known, **vals)
-            try:
-                X, K2, worst, poles, rel = _certify(
-                    what, verts, numeric, X, K @ X, vals, margin,
-                    level_to_norm(level), clock,
-                )  # fmt: skip
-            except VerificationError:
-                continue
-            clock.add("verify", time.perf_counter() - t0)
+            else:
+                break  # no candidate of this part passes
+        clock.add("verify", time.perf_counter() - t0)
+        got = combine(found, K) if len(found) == len(parts) else None
+        if got is not None and (cap is None or got[1] <= cap):
+            vals, level, note = got
+            X, _, _, _, poles, _ = found[0]
+            worst = max(f[3] for f in found)
+            rel = min(f[5] for f in found)
             steps.append(
-                f"{name}: certified ({tried} candidate(s), relative margin {rel:.2g})"
+                f"{name}: certified{note} ({tried} candidate(s), relative margin "
+                f"{rel:.2g})"
             )
             used["scale"], used["relative"] = None, rel
-            return status, X, K @ X, K2, level, vals, 0.0, worst, poles
-        clock.add("verify", time.perf_counter() - t0)
-        why = (
-            f"none of {tried} candidates passes the check"
-            if tried
-            else "no candidate: the gain does not stabilise the plant, or its "
-            "bound exceeds the cap"
-        )
+            return status, X, K @ X, K, level, vals, 0.0, worst, poles
+        if len(found) == len(parts):
+            why = "its bounds do not meet the design's constraints or cap"
+        elif tried:
+            why = f"none of {tried} candidates passes the check"
+        else:
+            why = (
+                "no candidate: the gain does not stabilise the plant, or its "
+                "bound exceeds the cap"
+            )
         steps.append(f"{name}: not certified, {why}")
         return None
 
@@ -269,7 +309,7 @@ def _synthesize(
         return (
             label
             + (", balanced" if scale is first_scale else ", rescaled")
-            + (f" ({_scaling.describe(*scale)})")
+            + (f" ({_scaling.describe(scale)})")
         )
 
     def ladder(cap: float | None, first: str):
@@ -299,6 +339,7 @@ def _synthesize(
                         # optimum of one plant) may be certified lower
                         K = _gain.riccati_gain("h2", verts, known)
                         if K is not None:
+                            kept = dict(used)
                             alt = analytic(
                                 (np.eye(K.shape[1]), K), got[4],
                                 "the LQR gain, compared", "no solver",
@@ -307,6 +348,7 @@ def _synthesize(
                                 got = alt
                             else:
                                 steps.pop()  # not lower
+                                used.update(kept)
                     if got is None:
                         got = by_gain(exc.point, cap, named(label, scale))
                     if got is not None:
@@ -352,13 +394,14 @@ def _synthesize(
                             )
                             if got is not None:
                                 return got
+        lqr = spec.gain_kind or spec.last_gain
         if (
             cap is None
-            and spec.gain_kind is not None
+            and lqr is not None
             and len(verts) == 1
             and (last is None or last.status != cp.USER_LIMIT)  # the caller's limit
         ):
-            K = _gain.riccati_gain(spec.gain_kind, verts, known)
+            K = _gain.riccati_gain(lqr, verts, known)
             if K is not None:
                 n = K.shape[1]
                 got = analytic((np.eye(n), K), None, "the LQR gain", "no solver")
@@ -407,16 +450,18 @@ def _synthesize(
         if spec.gain_kind == "h2" and len(verts) == 1:
             # the solver's trace Q can exceed its gain's own H2 norm by the solver's
             # tolerance; the gain's certificate without a solver is then tighter
+            kept = dict(used)
             got = analytic((X, Y), level, "tightened", status)
             if got is not None and got[4] < level:
                 status, X, Y, K, level, vals, _, worst, poles = got
             else:
                 steps.pop()  # nothing gained: the solver's certificate stands
+                used.update(kept)
             if cap is None and status == cp.OPTIMAL_INACCURATE:
                 # an inaccurate optimum may be a little above the true one: the LQR
                 # gain (the H2 optimum of one plant), certified without a solver
                 Kr = _gain.riccati_gain("h2", verts, known)
-                alt = None
+                alt, kept = None, dict(used)
                 if Kr is not None:
                     alt = analytic(
                         (np.eye(Kr.shape[1]), Kr), level,
@@ -427,6 +472,7 @@ def _synthesize(
                     status, X, Y, K, level, vals, _, worst, poles = alt
                 elif Kr is not None:
                     steps.pop()  # not lower: the solver's design stands
+                    used.update(kept)
         extra["solve_time"] = dt
         extra.update(vals)
     except LMIError as exc:
@@ -452,6 +498,27 @@ def _synthesize(
         extra=extra,
         timings=clock.timings(),
     )
+
+
+def _first_part(found: list, K: np.ndarray) -> tuple[dict, float, str]:
+    """``combine`` of a one-part certificate: its values and level."""
+    return found[0][1], found[0][2], ""
+
+
+def _first_scale(spec: _Spec, known: Mapping[str, Any]) -> _scaling.Scale:
+    """The scalings of the balanced plant: the performance output by the power
+    of two that brings its estimated bound near 1 (:func:`_scaling.output_factor`,
+    from the channel's LQR gain at the first vertex), then the states and inputs
+    (:func:`_scaling.balance`)."""
+    verts, channel = spec.verts, spec.channel
+    out = 1.0
+    if channel is not None and (channel != "l1" or "lam" in known):
+        gain = _gain.riccati_gain(channel, verts[:1], dict(known))
+        out = _scaling.output_factor(channel, verts, gain)
+    n, nu = spec.dims["n"], spec.dims["nu"]
+    ov = _scaling.Scale(np.ones(n), np.ones(nu), out, channel).apply(verts)
+    tx, tu = _scaling.balance(ov)
+    return _scaling.Scale(tx, tu, out, channel)
 
 
 def _no_design(
@@ -508,9 +575,9 @@ def _sweep(
     out = []
     try:
         _check_stabilizable(verts, what)
-        bal = _scaling.balance(verts)
-        scale = bal if _scaling.badly_scaled(*bal) else None
-        vs = verts if scale is None else _scaling.apply(verts, *scale)
+        tx, tu = _scaling.balance(verts)
+        scale = _scaling.Scale(tx, tu) if _scaling.badly_scaled(tx, tu) else None
+        vs = verts if scale is None else scale.apply(verts)
         prog = _program(dims, spec.build, vs, margin, None, clock)
         if not prog.prob.is_dpp():  # pragma: no cover - guards the builders below
             raise RuntimeError(f"{what}: the parametrized problem is not DPP")
@@ -527,7 +594,7 @@ def _sweep(
                 )
                 vals[name] = value
                 if scale is not None:
-                    X, Y = _scaling.unscale(X, Y, *scale)
+                    X, Y, vals, level = scale.unscale(X, Y, vals, level)
                 X, K, worst, poles, rel = _certify(
                     f"{what} at {name} = {value:g}",
                     verts,

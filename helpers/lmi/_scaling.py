@@ -15,6 +15,8 @@ rounding error. The certificate is always checked on the original plant.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 Vertex = dict[str, np.ndarray]
@@ -30,6 +32,105 @@ BADLY_SCALED = 2.0**10
 
 def _pow2(t: np.ndarray) -> np.ndarray:
     return np.exp2(np.round(np.log2(t)))
+
+
+#: The matrices of each performance channel (output-scaled by ``c``).
+CHANNELS = {
+    "hinf": ("C1", "D11", "D12"),
+    "h2": ("C2", "D22"),
+    "l1": ("C3", "D31", "D32"),
+}
+#: How X (and Y) and each solver value of a channel scale back: ``X = c^p X_hat``,
+#: ``value = value_hat / c^q`` for each (name, q), and the level ``/ c^q``.
+_BACK = {
+    "hinf": (1, {"gamma": 1}, 1),
+    "h2": (0, {"Q": 2}, 2),
+    "l1": (1, {"zeta": 1, "mu": 1}, 1),
+}
+#: The output is scaled before the first solve only when the estimated bound is
+#: outside [1/32, 32] (the book's plants are inside: their path does not change).
+OUTPUT_RANGE = 2.0**5
+
+
+@dataclass(frozen=True)
+class Scale:
+    """The scalings of one solve: states ``tx``, inputs ``tu`` (after the
+    output of ``channel`` is multiplied by ``out``)."""
+
+    tx: np.ndarray
+    tu: np.ndarray
+    out: float = 1.0
+    channel: str | None = None
+
+    def apply(self, verts: list[Vertex]) -> list[Vertex]:
+        """The scaled vertices (new dicts)."""
+        if self.out != 1.0:
+            names = CHANNELS[self.channel]
+            verts = [
+                {k: (M * self.out if k in names else M) for k, M in v.items()}
+                for v in verts
+            ]
+        return apply(verts, self.tx, self.tu)
+
+    def level(self, level: float) -> float:
+        """A level (gamma, trace Q, zeta) of the original problem, in the scaled one."""
+        if self.out == 1.0:
+            return level
+        return level * self.out ** _BACK[self.channel][2]
+
+    def level_back(self, level: float) -> float:
+        """A level of the scaled problem, in the original one."""
+        if self.out == 1.0:
+            return level
+        return level / self.out ** _BACK[self.channel][2]
+
+    def unscale(
+        self, X: np.ndarray, Y: np.ndarray, vals: dict, level: float
+    ) -> tuple[np.ndarray, np.ndarray, dict, float]:
+        """The original problem's X, Y, solver values and level."""
+        X, Y = unscale(X, Y, self.tx, self.tu)
+        if self.out == 1.0:
+            return X, Y, vals, level
+        p, names, _ = _BACK[self.channel]
+        f = self.out**p
+        vals = {
+            k: (v / self.out ** names[k] if k in names else v) for k, v in vals.items()
+        }
+        return X * f, Y * f, vals, self.level_back(level)
+
+
+def output_factor(
+    channel: str | None, verts: list[Vertex], gain: np.ndarray | None
+) -> float:
+    """The power of two ``c`` that brings the channel's bound near 1, or 1.
+
+    The bound is estimated from a stabilising ``gain`` (the LQR gain of the
+    channel, :func:`helpers.lmi._gain.riccati_gain`): the largest over the
+    vertices of the closed loop's H2 norm plus the norm of the feed-through
+    from ``w``; 1 when the estimate is within ``OUTPUT_RANGE`` of 1, or when
+    there is no estimate.
+    """
+    import scipy.linalg as sla
+
+    if channel is None or gain is None:
+        return 1.0
+    C, *D = CHANNELS[channel]
+    est = 0.0
+    try:
+        for v in verts:
+            Acl = v["A"] + v["B1"] @ gain
+            if not np.linalg.eigvals(Acl).real.max() < 0:
+                return 1.0
+            Ccl = v[C] + v[D[-1]] @ gain
+            W = sla.solve_continuous_lyapunov(Acl, -v["B2"] @ v["B2"].T)
+            h2 = float(np.sqrt(max(np.trace(Ccl @ W @ Ccl.T), 0.0)))
+            ff = float(np.linalg.norm(v[D[0]], 2)) if len(D) == 2 else 0.0
+            est = max(est, h2 + ff)
+    except (np.linalg.LinAlgError, ValueError):
+        return 1.0
+    if not (np.isfinite(est) and est > 0) or 1 / OUTPUT_RANGE <= est <= OUTPUT_RANGE:
+        return 1.0
+    return float(np.exp2(-np.round(np.log2(est))))
 
 
 def apply(verts: list[Vertex], tx: np.ndarray, tu: np.ndarray) -> list[Vertex]:
@@ -120,23 +221,29 @@ def trivial(tx: np.ndarray, tu: np.ndarray) -> bool:
     return bool(np.all(tx == 1.0) and np.all(tu == 1.0))
 
 
-def describe(tx: np.ndarray, tu: np.ndarray) -> str:
+def describe(scale: Scale) -> str:
     """The scalings in a few words, for the ladder's steps."""
 
     def span(t: np.ndarray) -> str:
         lo, hi = (int(np.log2(v)) for v in (t.min(), t.max()))
         return f"2^{lo}" if lo == hi else f"2^{lo} to 2^{hi}"
 
-    return f"states x {span(tx)}, inputs x {span(tu)}"
+    out = f", outputs x 2^{int(np.log2(scale.out))}" if scale.out != 1.0 else ""
+    return f"states x {span(scale.tx)}, inputs x {span(scale.tu)}{out}"
 
 
-def record(scale: tuple[np.ndarray, np.ndarray] | None, up_front: bool) -> dict:
+def record(scale: Scale | None, up_front: bool) -> dict:
     """What ``Synthesis.extra["scaling"]`` holds: the scalings of the certified
-    solve (None when it was unscaled), and whether the plant was balanced
-    before its first solve (the up-front test)."""
+    solve (None when it was unscaled; ``output`` the factor of the performance
+    output), and whether the plant was scaled before its first solve."""
     if scale is None:
-        return {"state": None, "input": None, "up_front": up_front}
-    return {"state": scale[0].copy(), "input": scale[1].copy(), "up_front": up_front}
+        return {"state": None, "input": None, "output": 1.0, "up_front": up_front}
+    return {
+        "state": scale.tx.copy(),
+        "input": scale.tu.copy(),
+        "output": scale.out,
+        "up_front": up_front,
+    }
 
 
 def transform(verts: list[Vertex], T: np.ndarray) -> list[Vertex]:

@@ -42,6 +42,19 @@ from ._engine import (
     _sweep,
     _synthesize,
 )
+from ._gain import candidates as _candidates
+
+#: Relative distance of the poles from a region's boundary required when the
+#: regions are certified by the eigenvalues of a gain's closed loop.
+POLE_MARGIN = 1e-6
+
+
+def _hinf_numeric(v, X, Y, vals):
+    return _blocks_hinf(v, X, Y, vals["gamma"], np.block)
+
+
+def _h2_numeric(v, X, Y, vals):
+    return _blocks_h2(v, X, Y, _sym(vals["Q"]), np.block)
 
 
 def _mixed_setup(A, B1, B2, C1, D11, D12, C2, D22, margin: float):
@@ -91,7 +104,32 @@ def _mixed_setup(A, B1, B2, C1, D11, D12, C2, D22, margin: float):
     def numeric(v, X, Y, vals):
         return both(v, X, Y, vals["gamma"], _sym(vals["Q"]), np.block)
 
-    return verts, dims, build_with, numeric
+    def parts_with(*, weights=None, eta_cap=None):
+        """A gain's certificate by two Lyapunov matrices, one per bound (one
+        vertex): the H-infinity and H2 candidates of :mod:`._gain`."""
+
+        def parts(K, known):
+            cap = known["h2_bound"] ** 2 if "h2_bound" in known else eta_cap
+
+            def combine(found, K):
+                (_, hv, g, *_), (X2, qv, eta, *_) = found
+                if cap is not None and eta > cap:
+                    return None
+                level = g if weights is None else (
+                    (weights[0] * g + weights[1] * eta) / sum(weights)
+                )  # fmt: skip
+                vals = dict(gamma=hv["gamma"], eta=eta, Q=qv["Q"], X_h2=X2)
+                vals["certificate"] = "two Lyapunov matrices (X, extra['X_h2'])"
+                return vals, level, " by two Lyapunov matrices, one per bound"
+
+            return [
+                (_hinf_numeric, _candidates("hinf", verts, K, known)),
+                (_h2_numeric, _candidates("h2", verts, K, known)),
+            ], combine
+
+        return parts
+
+    return verts, dims, build_with, numeric, parts_with
 
 
 def _mixed_result(res: Synthesis) -> Synthesis:
@@ -168,16 +206,20 @@ def mixed_hinf_h2_state_feedback(
             )
     if h2_bound is not None:
         h2_bound = _positive(h2_bound, "h2_bound")
-    verts, dims, build_with, numeric = _mixed_setup(
+    verts, dims, build_with, numeric, parts_with = _mixed_setup(
         A, B1, B2, C1, D11, D12, C2, D22, margin
     )
-    build = (
-        build_with(eta_cap=h2_bound**2)
-        if h2_bound is not None
-        else build_with(weights=(a, b))
-    )
+    form = dict(eta_cap=h2_bound**2) if h2_bound is not None else dict(weights=(a, b))
     res = _synthesize(
-        _Spec("mixed", verts, dims, build, numeric),
+        _Spec(
+            "mixed",
+            verts,
+            dims,
+            build_with(**form),
+            numeric,
+            parts=parts_with(**form),
+            last_gain="h2",
+        ),
         bound=None,
         backoff=None,
         margin=margin,
@@ -241,12 +283,20 @@ def mixed_hinf_h2_sweep(
     s = _check_options(margin, solver, None, None)
     opts = _check_solver_options(solver_options)
     values = _check_values(h2_bounds, "h2_bounds", _positive)
-    verts, dims, build_with, numeric = _mixed_setup(
+    verts, dims, build_with, numeric, parts_with = _mixed_setup(
         A, B1, B2, C1, D11, D12, C2, D22, margin
     )
     eta_cap = cp.Parameter(nonneg=True, name="eta_cap")
     results = _sweep(
-        _Spec("mixed", verts, dims, build_with(eta_cap=eta_cap), numeric),
+        _Spec(
+            "mixed",
+            verts,
+            dims,
+            build_with(eta_cap=eta_cap),
+            numeric,
+            parts=parts_with(eta_cap=None),
+            last_gain="h2",
+        ),
         eta_cap,
         values,
         lambda b: b**2,
@@ -286,16 +336,22 @@ def region_cone(theta: float) -> tuple[np.ndarray, np.ndarray]:
 
 
 def region_contains(
-    region: tuple[np.ndarray, np.ndarray], eigenvalues: Any
+    region: tuple[np.ndarray, np.ndarray], eigenvalues: Any, margin: float = 0.0
 ) -> np.ndarray:
     """Which eigenvalues lie in the LMI region: ``f(s) = L + s M + conj(s) M' < 0``
-    (numpy, no solver)."""
+    (numpy, no solver).
+
+    With ``margin > 0``, ``f(s) < -margin (|L| + 2 |s| |M|)`` (spectral norms):
+    inside by that fraction of the size of ``f``'s terms.
+    """
     L, M = (np.asarray(m, dtype=float) for m in region)
     lam = np.atleast_1d(np.asarray(eigenvalues, dtype=complex))
     out = np.empty(lam.shape, dtype=bool)
+    nL, nM = np.linalg.norm(L, 2), np.linalg.norm(M, 2)
     for i, z in enumerate(lam):
         F = L + z * M + np.conj(z) * M.T
-        out[i] = np.linalg.eigvalsh((F + F.conj().T) / 2).max() < 0
+        tol = margin * (nL + 2 * abs(z) * nM)
+        out[i] = np.linalg.eigvalsh((F + F.conj().T) / 2).max() < -tol
     return out
 
 
@@ -379,8 +435,25 @@ def hinf_region_state_feedback(
     def numeric(v, X, Y, vals):
         return blocks(v, X, Y, vals["gamma"], np.block)
 
+    def parts(K, known):
+        """A gain's certificate (one vertex): gamma by its own X (the bounded-real
+        lemma), the regions by the closed-loop eigenvalues (Chilali & Gahinet,
+        Theorem 2.2: in the region iff a region LMI holds with some X > 0)."""
+
+        def combine(found, K):
+            (v,) = verts
+            poles = np.linalg.eigvals(v["A"] + v["B1"] @ K)
+            if not all(region_contains(r, poles, POLE_MARGIN).all() for r in regs):
+                return None
+            vals = dict(
+                found[0][1], certificate="X for gamma; the regions by the poles"
+            )
+            return vals, found[0][2], ", the regions by the closed-loop poles"
+
+        return [(_hinf_numeric, _candidates("hinf", verts, K, known))], combine
+
     res = _synthesize(
-        _Spec("hinf", verts, dims, build, numeric),
+        _Spec("hinf", verts, dims, build, numeric, channel="hinf", parts=parts),
         bound=None,
         backoff=None,
         margin=margin,

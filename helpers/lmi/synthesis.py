@@ -132,7 +132,7 @@ def hinf_state_feedback(
         return _blocks_hinf(v, X, Y, vals["gamma"], np.block)
 
     return _synthesize(
-        _Spec("hinf", verts, dims, build, numeric, gain_kind="hinf"),
+        _Spec("hinf", verts, dims, build, numeric, gain_kind="hinf", channel="hinf"),
         bound=bound,
         backoff=backoff,
         margin=margin,
@@ -210,6 +210,7 @@ def h2_state_feedback(
         lambda lv: float(np.sqrt(max(lv, 0.0))),
         lambda nm: nm**2,
         gain_kind="h2",
+        channel="h2",
     )
     return _synthesize(
         spec, bound=bound, backoff=backoff, margin=margin, solver=s, solver_options=opts
@@ -307,6 +308,7 @@ def l1_state_feedback(
         build_with(lam),
         lambda v, X, Y, vals: numeric(v, X, Y, dict(vals, lam=lam)),
         gain_kind="l1",
+        channel="l1",
     )
     res = _synthesize(
         spec,
@@ -395,7 +397,9 @@ def l1_lambda_sweep(
     verts, dims, build_with, numeric = _l1_setup(A, B1, B2, C3, D31, D32, margin)
     lam = cp.Parameter(nonneg=True, name="lam")
     results = _sweep(
-        _Spec("l1", verts, dims, build_with(lam), numeric, gain_kind="l1"),
+        _Spec(
+            "l1", verts, dims, build_with(lam), numeric, gain_kind="l1", channel="l1"
+        ),
         lam,
         values,
         _identity,

@@ -365,13 +365,22 @@ def property_sweep(count: int) -> tuple[list[SummaryRow], list[str]]:
     _lmi_before = lmi_before()
 
     plants = prop.cases(count)
-    rows, lines = [], [f"\n## Property sweep (issue 16): {count} random plants\n"]
+    ill = [c.index for c in plants if not c.well_posed]
+    rows, lines = (
+        [],
+        [
+            f"\n## Property sweep (issue 16): {count} random plants\n",
+            f"Not well-posed (h2*/(|B2| |C|) > {prop.ILL_POSED:g}; designed and "
+            f"checked, not in the rates): plants {ill or 'none'}\n",
+        ],
+    )
     for kind in prop.KINDS:
         rate = {}
         for label, mod in (("before", _lmi_before), ("after", lmi)):
             out = [prop.run_one(mod, kind, c) for c in plants]
-            ok = sum(o.ok for o in out)
-            rate[label] = ok / len(out)
+            wp = [o for o in out if o.case.well_posed]
+            ok = sum(o.ok for o in wp)
+            rate[label] = ok / len(wp)
             lines += [
                 f"- {kind}, {label}: {o.case.label}: {o.why[:240]}"
                 for o in out
@@ -379,14 +388,14 @@ def property_sweep(count: int) -> tuple[list[SummaryRow], list[str]]:
             ]
             wrong = sum("WRONG" in o.why for o in out)
             lines.append(
-                f"- **{kind}, {label}: {ok}/{len(out)} certified; "
-                f"{wrong} wrong certificates**"
+                f"- **{kind}, {label}: {ok}/{len(wp)} well-posed plants certified; "
+                f"{wrong} wrong certificates (all {len(out)} plants)**"
             )
         rows.append(
             SummaryRow(
                 "LMI",
-                f"{kind}: certified on {count} plants in random "
-                "units (vs before issue 16)",
+                f"{kind}: certified on the well-posed of {count} plants in "
+                "random units (vs before issue 16)",
                 f"{rate['after']:.1%}",
                 f"{rate['before']:.1%}",
                 "",

@@ -353,6 +353,22 @@ def _synthesize(
                         got = by_gain(exc.point, cap, named(label, scale))
                     if got is not None:
                         return got
+        if values and spec.channel is not None:
+            # the output scaled by the solver's own (uncertified) value, when the
+            # estimate of the first scaling was off by more than 2^3
+            out = float(np.exp2(-np.round(np.log2(max(values)))))
+            if abs(np.log2(out / bal.out)) > 3:
+                again = _first_scale(spec, known, out)
+                try:
+                    return attempt(
+                        cap, solver_options,
+                        named("outputs rescaled by the solver's value", again), again,
+                    )  # fmt: skip
+                except InfeasibleError as exc:
+                    if exc.status != cp.INFEASIBLE_INACCURATE:
+                        raise
+                except LMIError as exc:
+                    last = exc
         if (
             cap is None
             and spec.gain_kind in ("hinf", "h2")
@@ -505,16 +521,21 @@ def _first_part(found: list, K: np.ndarray) -> tuple[dict, float, str]:
     return found[0][1], found[0][2], ""
 
 
-def _first_scale(spec: _Spec, known: Mapping[str, Any]) -> _scaling.Scale:
-    """The scalings of the balanced plant: the performance output by the power
-    of two that brings its estimated bound near 1 (:func:`_scaling.output_factor`,
-    from the channel's LQR gain at the first vertex), then the states and inputs
-    (:func:`_scaling.balance`)."""
+def _first_scale(
+    spec: _Spec, known: Mapping[str, Any], out: float | None = None
+) -> _scaling.Scale:
+    """The scalings of the balanced plant: the performance output by ``out``,
+    or by the power of two that brings its estimated bound near 1
+    (:func:`_scaling.output_factor`, from the channel's LQR gain at the first
+    vertex), then the states and inputs (:func:`_scaling.balance`)."""
     verts, channel = spec.verts, spec.channel
-    out = 1.0
-    if channel is not None and (channel != "l1" or "lam" in known):
-        gain = _gain.riccati_gain(channel, verts[:1], dict(known))
-        out = _scaling.output_factor(channel, verts, gain)
+    if channel is None:
+        out = 1.0
+    elif out is None:
+        out = 1.0
+        if channel != "l1" or "lam" in known:
+            gain = _gain.riccati_gain(channel, verts[:1], dict(known))
+            out = _scaling.output_factor(channel, verts, gain)
     n, nu = spec.dims["n"], spec.dims["nu"]
     ov = _scaling.Scale(np.ones(n), np.ones(nu), out, channel).apply(verts)
     tx, tu = _scaling.balance(ov)

@@ -334,7 +334,7 @@ _NOT_MET = pytest.mark.xfail(
     strict=True,
     reason="issue 16 not met: on plant 0 of this sample (15 states, 2 inputs) no rung "
     "certifies the H-infinity design with pole regions: the solver's points fail the "
-    "check and their gains have no pole-region certificate (see bench/lmi.py)",
+    "check, and so do the certificates of their gains (see bench/lmi.py)",
 )
 
 
@@ -360,9 +360,11 @@ def test_certified_optima_match_riccati_to_1e4(outcomes):
 
 @pytest.mark.xfail(
     strict=True,
-    reason="issue 16 not met: on one of these 4 plants (seed SEED + 1) no rung of the "
-    "ladder certifies the H-infinity optimum of the scaled plant (Clarabel stops "
-    "without an answer); the bound of the others agrees to 1e-4",
+    reason="issue 16 not met: on plant 0 of these (seed SEED + 1, 7 states) the "
+    "certified peak-to-peak bounds of the plant and of its scaled copy differ by "
+    "2.6e-4 (6.6880, 6.6898): the lambda-fixed L1 optimum is reached only to the "
+    "solver's accuracy (no Riccati reference to tighten it, as H2 and H-infinity "
+    "have); H-infinity and H2 on that plant agree to 1e-4",
 )
 def test_scaled_plant_gets_the_same_bound():
     from helpers import lmi
@@ -383,9 +385,10 @@ def test_scaled_plant_gets_the_same_bound():
 
 @pytest.mark.xfail(
     strict=True,
-    reason="issue 16 not met: for one of these single-input plants with D31 != 0 no "
-    "rung certifies the peak-to-peak optimum (Clarabel stops without an answer, "
-    "balanced and unscaled)",
+    reason="issue 16 not met: one of these single-input reductions (B1's first "
+    "column) has a solver value of 2.1e7 with O(1) data, nearly unstabilisable and "
+    "not checked for well-posedness here, and no rung certifies its peak-to-peak "
+    "optimum (its gains fail the check)",
 )
 def test_peak_to_peak_with_feedthrough_d31_single_input():
     # The failure class of the issue: 6 states, one input, D31 != 0 (old code:

@@ -199,6 +199,21 @@ def h2_norm(A, B, C) -> float:
     return float(np.sqrt(np.trace(C @ W @ C.T)))
 
 
+def hamiltonian_axis_frequencies(A, B, C, D, gamma: float) -> np.ndarray:
+    """The frequencies ``|Im s|`` of the H-infinity Hamiltonian's eigenvalues ``s``
+    at level gamma that lie on the imaginary axis, to within ``1e-8`` of the
+    largest eigenvalue's modulus (see :func:`hamiltonian_has_axis_eig`)."""
+    R = gamma**2 * np.eye(D.shape[1]) - D.T @ D
+    Ri = np.linalg.inv(R)
+    Ah = A + B @ Ri @ D.T @ C
+    H = np.block(
+        [[Ah, B @ Ri @ B.T], [-C.T @ (np.eye(C.shape[0]) + D @ Ri @ D.T) @ C, -Ah.T]]
+    )
+    ev = np.linalg.eigvals(H)
+    on_axis = np.abs(ev.real) < 1e-8 * max(1.0, np.abs(ev).max())
+    return np.abs(ev[on_axis].imag)
+
+
 def hamiltonian_has_axis_eig(A, B, C, D, gamma: float) -> bool:
     """True iff the H-infinity Hamiltonian at level gamma has an imaginary-axis
     eigenvalue.
@@ -207,14 +222,44 @@ def hamiltonian_has_axis_eig(A, B, C, D, gamma: float) -> bool:
     iff the Hamiltonian has no eigenvalue on the imaginary axis
     (Boyd, Balakrishnan & Kabamba 1989).
     """
-    R = gamma**2 * np.eye(D.shape[1]) - D.T @ D
-    Ri = np.linalg.inv(R)
-    Ah = A + B @ Ri @ D.T @ C
-    H = np.block(
-        [[Ah, B @ Ri @ B.T], [-C.T @ (np.eye(C.shape[0]) + D @ Ri @ D.T) @ C, -Ah.T]]
-    )
-    ev = np.linalg.eigvals(H)
-    return bool(np.any(np.abs(ev.real) < 1e-8 * max(1.0, np.abs(ev).max())))
+    return bool(hamiltonian_axis_frequencies(A, B, C, D, gamma).size)
+
+
+def sigma_max_at(A, B, C, D, w: float) -> float:
+    """Largest singular value of ``C (jw I - A)^-1 B + D``: a lower bound of the
+    H-infinity norm."""
+    n = A.shape[0]
+    G = C @ np.linalg.solve(1j * w * np.eye(n) - A, B) + D
+    return float(np.linalg.svd(G, compute_uv=False)[0])
+
+
+def hinf_norm_reaches(A, B, C, D, gamma: float) -> bool:
+    """True iff the frequency response reaches gamma (so ||G||_inf >= gamma).
+
+    Where the Hamiltonian test flags an eigenvalue on the axis, the largest
+    singular value is maximised near its frequency (and at 0): a frequency with
+    ``sigma_max >= gamma`` proves the norm reaches gamma. A flag that no
+    frequency confirms comes from the axis test's tolerance, relative to the
+    largest eigenvalue: a closed-loop pole at -1e5 makes the slow eigenvalues
+    of the Hamiltonian look imaginary.
+    """
+    import scipy.optimize as so
+
+    freqs = hamiltonian_axis_frequencies(A, B, C, D, gamma)
+    if not freqs.size:
+        return False
+    best = sigma_max_at(A, B, C, D, 0.0)
+    for w in freqs:
+        best = max(best, sigma_max_at(A, B, C, D, w))
+        if w > 0:
+            r = so.minimize_scalar(
+                lambda lw: -sigma_max_at(A, B, C, D, float(np.exp(lw))),
+                bounds=(np.log(w) - 1.0, np.log(w) + 1.0),
+                method="bounded",
+                options={"xatol": 1e-10},
+            )
+            best = max(best, -float(r.fun))
+    return best >= gamma
 
 
 def hinf_sweep(A, B, C, D, w=None) -> float:

@@ -690,3 +690,18 @@ def test_the_check_is_relative_but_never_accepts_an_indefinite_block():
     worst, rel, ok = _check_blocks([(bad, +1)])
     assert not ok and worst > 0
     assert not _check_blocks([(-big, +1)])[2] and _check_blocks([(-big, -1)])[2]
+
+
+def test_the_property_tests_hinf_oracle_finds_the_peak_and_only_the_peak():
+    # 1/(s+1): peak 1 at w = 0; a lightly damped mode: peak 1/(2 zeta sqrt(1 -
+    # zeta^2)) at w = sqrt(1 - 2 zeta^2) (wn = 1)
+    from problems import hinf_norm_reaches
+
+    one = (np.array([[-1.0]]), np.array([[1.0]]), np.array([[1.0]]), np.zeros((1, 1)))
+    assert hinf_norm_reaches(*one, 0.999) and not hinf_norm_reaches(*one, 1.001)
+    z = 0.05
+    A = np.array([[0.0, 1.0], [-1.0, -2 * z]])
+    res = (A, np.array([[0.0], [1.0]]), np.array([[1.0, 0.0]]), np.zeros((1, 1)))
+    peak = 1 / (2 * z * np.sqrt(1 - z**2))
+    assert hinf_norm_reaches(*res, peak * (1 - 1e-6))
+    assert not hinf_norm_reaches(*res, peak * (1 + 1e-6))

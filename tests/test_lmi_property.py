@@ -32,7 +32,7 @@ from problems import (
     Plant,
     h2_norm,
     h2_optimum,
-    hamiltonian_has_axis_eig,
+    hinf_norm_reaches,
     hinf_optimum,
 )
 
@@ -169,10 +169,11 @@ def _jacobi_min_eig(G: np.ndarray) -> float:
 
 
 def hinf_ok(Acl, B2, Ccl, D11, gamma) -> bool:
-    """||T||_inf < gamma: A Hurwitz, sigma(D11) < gamma, no Hamiltonian axis eig."""
+    """||T||_inf < gamma: A Hurwitz, sigma(D11) < gamma, and no frequency reaches
+    gamma where the Hamiltonian has an axis eigenvalue (:func:`hinf_norm_reaches`)."""
     if not _hurwitz(Acl) or np.linalg.norm(D11, 2) >= gamma:
         return False
-    return not hamiltonian_has_axis_eig(Acl, B2, Ccl, D11, gamma * (1 + 1e-9))
+    return not hinf_norm_reaches(Acl, B2, Ccl, D11, gamma * (1 + 1e-9))
 
 
 def l1_certificate_ok(Acl, B2, Ccl, D31, X, zeta, mu, lam) -> bool:

@@ -331,17 +331,16 @@ PROPERTY_PLANTS = 200  # issue 16: at least 200 random plants per synthesis
 BEFORE = "b3b537c"  # the commit before issue 16's changes to helpers.lmi
 
 
-def lmi_before():
-    """``helpers/lmi.py`` as it was at commit ``BEFORE``, loaded from git history as
-    the module ``helpers._lmi_before`` (its relative imports resolve in helpers)."""
+def _module_from_git(path: str, name: str):
+    """The file ``path`` as it was at commit ``BEFORE``, loaded as the module
+    ``name`` (in the package ``helpers``, so that its relative imports resolve)."""
     import subprocess
     import types
 
-    name = "helpers._lmi_before"
     if name in sys.modules:
         return sys.modules[name]
     src = subprocess.run(
-        ["git", "show", f"{BEFORE}:helpers/lmi.py"],
+        ["git", "show", f"{BEFORE}:{path}"],
         cwd=ROOT,
         capture_output=True,
         text=True,
@@ -349,10 +348,18 @@ def lmi_before():
     ).stdout
     mod = types.ModuleType(name)
     mod.__package__ = "helpers"
-    mod.__file__ = f"<git {BEFORE}:helpers/lmi.py>"
+    mod.__file__ = f"<git {BEFORE}:{path}>"
     sys.modules[name] = mod  # dataclasses look their module up while being built
     exec(compile(src, mod.__file__, "exec"), mod.__dict__)
     return mod
+
+
+def lmi_before():
+    """``helpers/lmi.py`` as it was at commit ``BEFORE``, loaded from git history as
+    the module ``helpers._lmi_before``, with the module of public names it read then
+    (``helpers/_lmi_names.py``, removed since)."""
+    _module_from_git("helpers/_lmi_names.py", "helpers._lmi_names")
+    return _module_from_git("helpers/lmi.py", "helpers._lmi_before")
 
 
 def property_sweep(count: int) -> tuple[list[SummaryRow], list[str]]:

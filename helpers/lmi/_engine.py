@@ -76,6 +76,11 @@ _TIGHT = {
         "max_iter": 400,
     }
 }
+#: The relative margin a certificate built without a solver must reach (its
+#: candidates come in order of increasing margin; the first with this much wins):
+#: well above the rounding allowance of the check, so that the next candidate,
+#: not one definite by a hair, is taken.
+GAIN_MARGIN = 1e-10
 #: How far above the solver's (uncertified) value the third rung fixes the bound.
 _BOUND_STEPS = (1e-6, 1e-5, 1e-4, 1e-3, 1e-2)
 
@@ -210,6 +215,8 @@ def _synthesize(
                         level_to_norm(level), clock,
                     )  # fmt: skip
                 except VerificationError:
+                    continue
+                if rel < GAIN_MARGIN:  # definite, but hardly more than the rounding
                     continue
                 found.append((X, vals, level, worst, poles, rel))
                 break

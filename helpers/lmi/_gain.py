@@ -34,7 +34,7 @@ Vertex = dict[str, np.ndarray]
 #: Relative steps above the gain's own norm, and the strictness terms, tried in
 #: this order (the first certified candidate wins, so the bound is the least).
 DELTAS = (1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3, 1e-2)
-EPSILONS = (1e-10, 1e-8, 1e-6)
+EPSILONS = (1e-10, 1e-8, 1e-6, 1e-4, 1e-2)
 
 
 def _hurwitz(M: np.ndarray) -> bool:

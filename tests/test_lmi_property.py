@@ -70,8 +70,7 @@ class Case:
     def amplification(self) -> float:
         """``h2* / (|B2| |C|)`` of the base plant (``ILL_POSED`` and above: not
         well-posed)."""
-        b = self.base
-        return h2_optimum(b)[0] / (np.linalg.norm(b.B2, 2) * np.linalg.norm(b.C, 2))
+        return amplification(self.base)
 
     @property
     def well_posed(self) -> bool:
@@ -88,6 +87,16 @@ class Case:
             else f", ill-posed (h2*/|B2||C| = {self.amplification:.2g})"
         )
         return f"plant {self.index}: n = {n}, nu = {nu}, nw = {nw}, {ft}{ill}"
+
+
+def amplification(p: Plant) -> float:
+    """``h2* / (|B2| |C|)``: how much more the best closed loop amplifies the
+    disturbance than the plant's data (inf when the Riccati equation fails)."""
+    try:
+        h2 = h2_optimum(p)[0]
+    except (np.linalg.LinAlgError, ValueError):
+        return np.inf
+    return h2 / (np.linalg.norm(p.B2, 2) * np.linalg.norm(p.C, 2))
 
 
 def random_case(index: int, rng: np.random.Generator) -> Case:
@@ -386,10 +395,10 @@ def test_scaled_plant_gets_the_same_bound():
 
 @pytest.mark.xfail(
     strict=True,
-    reason="issue 16 not met: one of these single-input reductions (B1's first "
-    "column) has a solver value of 2.1e7 with O(1) data, nearly unstabilisable and "
-    "not checked for well-posedness here, and no rung certifies its peak-to-peak "
-    "optimum (its gains fail the check)",
+    reason="issue 16 not met: the fourth of these well-posed one-input plants (12 "
+    "states) has, at lam = 1 (a decay faster than 0.5 1/s), a solver value of 9.5e7 "
+    "with O(1) data, and no rung certifies its peak-to-peak optimum; the other 11 "
+    "designs are certified and pass the checks here",
 )
 def test_peak_to_peak_with_feedthrough_d31_single_input():
     # The failure class of the issue: 6 states, one input, D31 != 0 (old code:
@@ -397,10 +406,15 @@ def test_peak_to_peak_with_feedthrough_d31_single_input():
     from helpers import lmi
 
     rng = np.random.default_rng(SEED + 2)
-    done = 0
+    done, ill = 0, 0
     while done < 6:
         c = random_case(1, rng)  # odd index: D31 != 0
         if c.base.A.shape[0] < 4:
+            continue
+        b = c.base
+        one = Plant(b.name, b.A, b.B1[:, :1], b.B2, b.C, b.D[:, :1])
+        if not amplification(one) <= ILL_POSED:  # the one-input plant: well-posed?
+            ill += 1
             continue
         p = c.scaled
         for lam in (0.5, 1.0):
@@ -414,6 +428,7 @@ def test_peak_to_peak_with_feedthrough_d31_single_input():
             )
             assert r.norm >= np.linalg.norm(c.D11, 2)
         done += 1
+    assert ill <= 6, f"{ill} one-input reductions not well-posed"  # the draw is sane
 
 
 def test_quadcopter_exercise_1_tighter_position_tolerance():

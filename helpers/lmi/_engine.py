@@ -212,7 +212,7 @@ def _synthesize(
                 try:
                     X, K2, worst, poles, rel = _certify(
                         what, verts, num, X, K @ X, vals, margin,
-                        level_to_norm(level), clock,
+                        level_to_norm(level), clock, gain=K,
                     )  # fmt: skip
                 except VerificationError:
                     continue
@@ -295,7 +295,7 @@ def _synthesize(
                 X = T @ _sym(Xh) @ T.T
                 X, K2, worst, poles, rel = _certify(
                     what, verts, numeric, X, K @ X, vals, margin,
-                    level_to_norm(level), clock,
+                    level_to_norm(level), clock, gain=K,
                 )  # fmt: skip
             except LMIError as exc:
                 steps.append(f"{name}, {goal}: not certified, {_reason(exc)}")

@@ -207,6 +207,20 @@ def _run(
     )
 
 
+#: The input feed-through of each performance channel (its rows get ``D K``).
+_FEEDTHROUGH = (("C1", "D12"), ("C2", "D22"), ("C3", "D32"))
+
+
+def _closed_loop(v: dict[str, np.ndarray], K: np.ndarray) -> dict[str, np.ndarray]:
+    """The vertex with the loop closed: ``A + B1 K``, ``C + D K``, ``B1 = 0``, ``D =
+    0`` (so that the LMIs built with ``Y = 0`` are those of the closed loop)."""
+    w = dict(v, A=v["A"] + v["B1"] @ K, B1=np.zeros_like(v["B1"]))
+    for c, d in _FEEDTHROUGH:
+        if c in v and d in v:
+            w[c], w[d] = v[c] + v[d] @ K, np.zeros_like(v[d])
+    return w
+
+
 def _certify(
     what: str,
     verts: list[dict[str, np.ndarray]],
@@ -217,14 +231,18 @@ def _certify(
     margin: float,
     value: float,
     clock: _Clock,
+    gain: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray, float, tuple[np.ndarray, ...], float]:
     """The independent check (numpy only), on the plant as the caller gave it.
 
     Every LMI block rebuilt from ``(X, Y)`` and the scalars must be definite
     with the right sign, by more than the rounding errors of the check relative
-    to the block's own data (:func:`_check_blocks`); ``K = Y X^{-1}``; every
-    ``A_i + B1_i K`` Hurwitz. Returns X, K, the worst eigenvalue, the poles and
-    the relative margin achieved.
+    to the block's own data (:func:`_check_blocks`), and so must the same
+    blocks in closed-loop form (``A + B1 K``, ``C + D K``); ``K = Y X^{-1}``,
+    or ``gain`` when the gain is given (a gain certified alone: the check is
+    then on that gain, not on ``Y X^{-1}`` recomputed through an
+    ill-conditioned X); every ``A_i + B1_i K`` Hurwitz. Returns X, K, the worst
+    eigenvalue, the poles and the relative margin achieved.
     """
     t0 = time.perf_counter()
     try:
@@ -232,6 +250,19 @@ def _certify(
         blocks = [b for v in verts for b in numeric(v, X, Y, vals)]
         blocks.append((X, +1))
         worst, relative, ok = _check_blocks(blocks)
+        if ok:
+            # the same LMIs in closed-loop form, from K = Y X^-1 (A + B1 K, C + D K):
+            # equal in exact arithmetic; both must pass, so that a huge gain whose
+            # K X cancels to a small Y is not certified by the rounding of one form
+            try:
+                K = np.linalg.solve(X, np.asarray(Y).T).T if gain is None else gain
+                cl = [_closed_loop(v, K) for v in verts]
+                Z = np.zeros_like(np.asarray(Y))
+                blocks = [b for v in cl for b in numeric(v, X, Z, vals)]
+                w2, r2, ok = _check_blocks(blocks + [(X, +1)])
+                worst, relative = max(worst, w2), min(relative, r2)
+            except np.linalg.LinAlgError:
+                ok = False
         if not ok:
             why = (
                 f"worst eigenvalue {worst:.3g} >= 0"
@@ -249,7 +280,7 @@ def _certify(
             exc.point = (X, np.asarray(Y))
             raise exc
         try:
-            K = np.linalg.solve(X, Y.T).T  # Y X^{-1}, X symmetric
+            K = np.linalg.solve(X, Y.T).T if gain is None else gain  # Y X^{-1}
         except np.linalg.LinAlgError:
             raise VerificationError(
                 f"{what}: X is singular, no gain can be formed",

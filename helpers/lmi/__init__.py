@@ -50,22 +50,29 @@ keyword (default ``1e-7``, for data of order one). Every result is gated on
 the solver status, then checked without the solver, on the plant as the caller
 gave it: the LMI matrices rebuilt in numpy from the returned values must be
 definite with the right sign, by more than the rounding errors of the check
-relative to each block's own diagonal, and ``A + B1 K`` must be Hurwitz at
-every vertex. ``optimal_inaccurate`` is accepted when this check passes (and
+relative to each block's own diagonal, in the variables (X, Y) and in
+closed-loop form (``A + B1 K``, ``C + D K``), and ``A + B1 K`` must be Hurwitz
+at every vertex. ``optimal_inaccurate`` is accepted when this check passes (and
 reported in ``status``). A gain is never returned unverified.
 
 Units and the fallback ladder (:mod:`helpers.lmi._engine`,
 :mod:`helpers.lmi._scaling`; the appendix "LMI practice"): the first solve is
 the problem as given, unless the data are badly scaled (balancing scalings
-spanning more than three decades), in which case it is the plant balanced by
-diagonal state and input scalings (powers of two), which leave every bound
-unchanged. When the first solve is not certified, the ladder tries the other
-scaling, tighter solver tolerances, then the bound fixed 1e-6 to 1e-4 above
-the solver's value with the margin maximised, then with small gains. Every
-point that fails the check has its gain certified alone (:mod:`._gain`: a
-Riccati or Lyapunov certificate without a solver for one plant, an analysis
-SDP in X otherwise); an H2 result is tightened to its gain's own certified
-norm; the last rung for one plant is the LQR gain of the performance channel.
+spanning more than three decades, or a bound estimated from the channel's LQR
+gain outside [1/32, 32]), in which case it is the plant balanced by diagonal
+state and input scalings and one factor on the performance output (powers of
+two), which leave every bound unchanged or scale it exactly (mapped back).
+When the first solve is not certified, the ladder tries the other scaling,
+tighter solver tolerances, the output rescaled by the solver's value, then
+the bound fixed 1e-6 to 1e-2 above the solver's value with the margin
+maximised, then with small gains. Every point that fails the check has its
+gain certified alone (:mod:`._gain`: a Riccati or Lyapunov certificate
+without a solver for one plant, an analysis SDP in X otherwise; for the mixed
+and the pole-region designs, one certificate per bound: two Lyapunov
+matrices, or gamma's X and the closed-loop poles, ``extra["certificate"]``);
+an H2 result is tightened to its gain's own certified norm; the last rung for
+one plant is the LQR gain of the performance channel (of the H2 channel for
+the mixed design).
 ``extra["steps"]`` records every rung, ``extra["scaling"]`` the scalings used
 and ``extra["relative_margin"]`` the margin achieved; an exception means that
 no rung gave a certified design, and lists the rungs tried (``exc.steps``).

@@ -178,6 +178,13 @@ def mixed_hinf_h2_state_feedback(
     :func:`h2_state_feedback` with one (X, Y): conservative, since each norm
     alone could use its own Lyapunov matrix.
 
+    What the result claims is the two bounds on the gain ``K``:
+    ``||T_inf||_inf < norm`` and ``||T_2||_2 < extra["h2"]``. The common X is
+    how the synthesis finds ``K``. When its point fails the independent check
+    (one plant), the ladder certifies the point's gain, or the LQR gain of the
+    H2 channel, with one Lyapunov matrix per bound: ``X`` for gamma,
+    ``extra["X_h2"]`` for the H2 bound, and ``extra["certificate"]`` says so.
+
     Returns
     -------
     Synthesis
@@ -373,7 +380,12 @@ def hinf_region_state_feedback(
     Each region is a pair (L, M) with ``L = L'``: the region is the set of s with
     ``L + s M + conj(s) M' < 0``; with ``N = A X + B1 Y`` it is imposed as
     ``[L_ij X + M_ij N + M_ji N']_ij < 0`` with the same X as the H-infinity LMI
-    (Chilali & Gahinet 1996). Build regions with :func:`region_decay`,
+    (Chilali & Gahinet 1996). What the result claims is gamma and the poles
+    in the regions; when the common-X point fails the check (one plant), the
+    gain is certified by gamma's own X and by its closed-loop eigenvalues, each
+    inside every region by ``POLE_MARGIN`` (an eigenvalue lies in an LMI region
+    iff the region's LMI holds with some X > 0, Theorem 2.2), and
+    ``extra["certificate"]`` says so. Build regions with :func:`region_decay`,
     :func:`region_disk`, :func:`region_cone`. The returned poles are checked
     to lie in every region (``extra["in_regions"]``) without the solver.
 

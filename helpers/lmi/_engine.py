@@ -366,16 +366,19 @@ def _synthesize(
             out = float(np.exp2(-np.round(np.log2(max(values)))))
             if abs(np.log2(out / bal.out)) > 3:
                 again = _first_scale(spec, known, out)
+                scales.append(again)  # the bound-fixed rungs below use it too
+                label = named("outputs rescaled by the solver's value", again)
                 try:
-                    return attempt(
-                        cap, solver_options,
-                        named("outputs rescaled by the solver's value", again), again,
-                    )  # fmt: skip
+                    return attempt(cap, solver_options, label, again)
                 except InfeasibleError as exc:
                     if exc.status != cp.INFEASIBLE_INACCURATE:
                         raise
                 except LMIError as exc:
                     last = exc
+                    if exc.point is not None:
+                        got = analytic(exc.point, cap, label, exc.status)
+                        if got is not None:
+                            return got
         if (
             cap is None
             and spec.gain_kind in ("hinf", "h2")

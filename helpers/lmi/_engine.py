@@ -483,15 +483,16 @@ def _synthesize(
             else:
                 steps.pop()  # nothing gained: the solver's certificate stands
                 used.update(kept)
-            if cap is None and status == cp.OPTIMAL_INACCURATE:
-                # an inaccurate optimum may be a little above the true one: the LQR
-                # gain (the H2 optimum of one plant), certified without a solver
+            if cap is None:
+                # the solver's optimum carries its margins and tolerances (1e-4 above
+                # the true one on small plants): the LQR gain (the H2 optimum of one
+                # plant), certified without a solver, when its bound is lower
                 Kr = _gain.riccati_gain("h2", verts, known)
                 alt, kept = None, dict(used)
                 if Kr is not None:
                     alt = analytic(
                         (np.eye(Kr.shape[1]), Kr), level,
-                        "the LQR gain, compared with an inaccurate optimum",
+                        "the LQR gain, compared with the solver's optimum",
                         "no solver",
                     )  # fmt: skip
                 if alt is not None and alt[4] < level:

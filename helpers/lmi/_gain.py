@@ -77,12 +77,13 @@ def _hinf(v: Vertex, K: np.ndarray) -> Iterator[tuple[np.ndarray, dict, float]]:
 
 
 def _h2(v: Vertex, K: np.ndarray) -> Iterator[tuple[np.ndarray, dict, float]]:
-    """(X, values, trace Q) for the H2 LMIs of ``K``."""
+    """(X, values, trace Q) for the H2 LMIs of ``K``, least trace Q first."""
     Acl, Bw = v["A"] + v["B1"] @ K, v["B2"]
     Ccl = v["C2"] + v["D22"] @ K
     n = Acl.shape[0]
     BB = Bw @ Bw.T
     scale = max(float(np.linalg.norm(BB, 2)), np.finfo(float).tiny)
+    out = []
     for eps in EPSILONS:
         X = sla.solve_continuous_lyapunov(Acl, -(BB + eps * scale * np.eye(n)))
         X = (X + X.T) / 2
@@ -92,7 +93,8 @@ def _h2(v: Vertex, K: np.ndarray) -> Iterator[tuple[np.ndarray, dict, float]]:
         floor = max(float(d.max()), np.finfo(float).tiny)
         for rel in EPSILONS:
             Q = CXC + rel * np.diag(np.maximum(d, 1e-3 * floor))
-            yield X, {"Q": Q}, float(np.trace(Q))
+            out.append((X, {"Q": Q}, float(np.trace(Q))))
+    yield from sorted(out, key=lambda c: c[2])
 
 
 def _least_zeta(X, Ccl, D, mu, lam, hi) -> float:

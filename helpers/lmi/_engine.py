@@ -80,7 +80,11 @@ _TIGHT = {
 #: candidates come in order of increasing margin; the first with this much wins):
 #: well above the rounding allowance of the check, so that the next candidate,
 #: not one definite by a hair, is taken.
-GAIN_MARGIN = 1e-10
+GAIN_MARGIN = 1e-11
+#: How much lower (relative) a Riccati central gain's certified bound must be to
+#: replace a certified H-infinity optimum of the solver (half the property test's
+#: 1e-4: the book's designs, within it, keep the solver's gain).
+CENTRAL_GAIN = 5e-5
 #: How far above the solver's (uncertified) value the third rung fixes the bound.
 _BOUND_STEPS = (1e-6, 1e-5, 1e-4, 1e-3, 1e-2)
 
@@ -500,6 +504,22 @@ def _synthesize(
                 elif Kr is not None:
                     steps.pop()  # not lower: the solver's design stands
                     used.update(kept)
+        if spec.gain_kind == "hinf" and len(verts) == 1 and cap is None:
+            # the solver's optimum can sit above the Riccati infimum by its margins
+            # and tolerances: the central gains (bounded ones first fail the cap),
+            # certified without a solver, replace it only when clearly lower
+            kept = dict(used)
+            for Kc in _gain.central_gains(verts, level_to_norm(level)):
+                alt = analytic(
+                    (np.eye(Kc.shape[1]), Kc), level * (1 - CENTRAL_GAIN),
+                    "the Riccati central gain, compared with the solver's optimum",
+                    "no solver",
+                )  # fmt: skip
+                if alt is not None:
+                    status, X, Y, K, level, vals, _, worst, poles = alt
+                    break
+                steps.pop()
+                used.update(kept)
         extra["solve_time"] = dt
         extra.update(vals)
     except LMIError as exc:

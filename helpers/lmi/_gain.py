@@ -209,10 +209,36 @@ def candidates(
     else:  # pragma: no cover - the engine asks only for these kinds
         raise ValueError(f"kind must be 'hinf', 'h2' or 'l1'; got {kind!r}")
     try:
+        floor = _norm_floor(kind, v, K)
         for Xh, vals, level in gen:
+            if level < floor:  # below the closed loop's own norm, by rounding
+                continue
             yield Xh * tx[:, None] * tx[None, :], vals, level
     except (np.linalg.LinAlgError, ValueError, ArithmeticError):
         return
+
+
+#: How far above the closed loop's own norm, computed in the caller's
+#: coordinates, a candidate's bound must be (relative, on the norm).
+NORM_FLOOR = 2e-6
+
+
+def _norm_floor(kind: str, v: Vertex, K: np.ndarray) -> float:
+    """The least level a candidate may claim: the closed loop's H-infinity norm
+    (Hamiltonian bisection), or its H2 norm squared (Lyapunov), computed on the
+    plant as given, times ``1 + NORM_FLOOR``. The candidates are computed in
+    balanced coordinates; with a large gain the two computations differ by
+    more than the candidates' steps above the norm, and a bound must hold in
+    both. Zero for ``"l1"`` (no closed form of the norm)."""
+    Acl = v["A"] + v["B1"] @ K
+    if kind == "hinf":
+        C, D = v["C1"] + v["D12"] @ K, v["D11"]
+        return _hinf_norm(Acl, v["B2"], C, D) * (1.0 + NORM_FLOOR)
+    if kind == "h2":
+        C = v["C2"] + v["D22"] @ K
+        W = sla.solve_continuous_lyapunov(Acl, -v["B2"] @ v["B2"].T)
+        return float(np.trace(C @ W @ C.T)) * (1.0 + NORM_FLOOR) ** 2
+    return 0.0
 
 
 _CHANNEL = {"hinf": ("C1", "D12"), "h2": ("C2", "D22"), "l1": ("C3", "D32")}

@@ -443,7 +443,10 @@ def test_solver_options_reach_the_solver():
     Acl, Ccl = p.A + p.B1 @ res.K, p.C + p.D @ res.K
     W = sla.solve_continuous_lyapunov(Acl, -p.B2 @ p.B2.T)
     true = float(np.sqrt(np.trace(Ccl @ W @ Ccl.T)))
-    assert true <= res.norm <= true * (1 + 1e-6)  # the gain's norm, certified
+    # the gain's norm, certified, with the floor above its own Lyapunov norm
+    from helpers.lmi._gain import NORM_FLOOR
+
+    assert true * (1 + NORM_FLOOR) * (1 - 1e-12) <= res.norm <= true * (1 + 1e-5)
     assert opt * (1 - 1e-7) <= res.norm <= opt * (1 + 5e-2)
 
 

@@ -372,8 +372,9 @@ def test_certified_optima_match_riccati_to_1e4(outcomes):
     strict=True,
     reason="issue 16 not met: the certified peak-to-peak bounds of a plant and of "
     "its scaled copy differ on plants 0 and 1 of these (seed SEED + 1): 6.6880 and "
-    "6.6898 (2.6e-4), 17486 and 14989 (16 %, both from gains certified alone after "
-    "the solver's points failed the check); the lambda-fixed L1 optimum has no "
+    "6.6898 (2.6e-4), 33919 and 14989 (a factor 2.3, both from gains certified "
+    "alone after the solver's points failed the check); the lambda-fixed L1 optimum "
+    "has no "
     "Riccati reference to tighten it, as H2 and H-infinity have",
 )
 def test_scaled_plant_gets_the_same_bound():

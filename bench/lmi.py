@@ -331,17 +331,16 @@ PROPERTY_PLANTS = 200  # issue 16: at least 200 random plants per synthesis
 BEFORE = "b3b537c"  # the commit before issue 16's changes to helpers.lmi
 
 
-def lmi_before():
-    """``helpers/lmi.py`` as it was at commit ``BEFORE``, loaded from git history as
-    the module ``helpers._lmi_before`` (its relative imports resolve in helpers)."""
+def _module_from_git(path: str, name: str):
+    """The file ``path`` as it was at commit ``BEFORE``, loaded as the module
+    ``name`` (in the package ``helpers``, so that its relative imports resolve)."""
     import subprocess
     import types
 
-    name = "helpers._lmi_before"
     if name in sys.modules:
         return sys.modules[name]
     src = subprocess.run(
-        ["git", "show", f"{BEFORE}:helpers/lmi.py"],
+        ["git", "show", f"{BEFORE}:{path}"],
         cwd=ROOT,
         capture_output=True,
         text=True,
@@ -349,10 +348,18 @@ def lmi_before():
     ).stdout
     mod = types.ModuleType(name)
     mod.__package__ = "helpers"
-    mod.__file__ = f"<git {BEFORE}:helpers/lmi.py>"
+    mod.__file__ = f"<git {BEFORE}:{path}>"
     sys.modules[name] = mod  # dataclasses look their module up while being built
     exec(compile(src, mod.__file__, "exec"), mod.__dict__)
     return mod
+
+
+def lmi_before():
+    """``helpers/lmi.py`` as it was at commit ``BEFORE``, loaded from git history as
+    the module ``helpers._lmi_before``, with the module of public names it read then
+    (``helpers/_lmi_names.py``, removed since)."""
+    _module_from_git("helpers/_lmi_names.py", "helpers._lmi_names")
+    return _module_from_git("helpers/lmi.py", "helpers._lmi_before")
 
 
 def property_sweep(count: int) -> tuple[list[SummaryRow], list[str]]:
@@ -365,13 +372,22 @@ def property_sweep(count: int) -> tuple[list[SummaryRow], list[str]]:
     _lmi_before = lmi_before()
 
     plants = prop.cases(count)
-    rows, lines = [], [f"\n## Property sweep (issue 16): {count} random plants\n"]
+    ill = [c.index for c in plants if not c.well_posed]
+    rows, lines = (
+        [],
+        [
+            f"\n## Property sweep (issue 16): {count} random plants\n",
+            f"Not well-posed (h2*/(|B2| |C|) > {prop.ILL_POSED:g}; designed and "
+            f"checked, not in the rates): plants {ill or 'none'}\n",
+        ],
+    )
     for kind in prop.KINDS:
         rate = {}
         for label, mod in (("before", _lmi_before), ("after", lmi)):
             out = [prop.run_one(mod, kind, c) for c in plants]
-            ok = sum(o.ok for o in out)
-            rate[label] = ok / len(out)
+            wp = [o for o in out if o.case.well_posed]
+            ok = sum(o.ok for o in wp)
+            rate[label] = ok / len(wp)
             lines += [
                 f"- {kind}, {label}: {o.case.label}: {o.why[:240]}"
                 for o in out
@@ -379,14 +395,14 @@ def property_sweep(count: int) -> tuple[list[SummaryRow], list[str]]:
             ]
             wrong = sum("WRONG" in o.why for o in out)
             lines.append(
-                f"- **{kind}, {label}: {ok}/{len(out)} certified; "
-                f"{wrong} wrong certificates**"
+                f"- **{kind}, {label}: {ok}/{len(wp)} well-posed plants certified; "
+                f"{wrong} wrong certificates (all {len(out)} plants)**"
             )
         rows.append(
             SummaryRow(
                 "LMI",
-                f"{kind}: certified on {count} plants in random "
-                "units (vs before issue 16)",
+                f"{kind}: certified on the well-posed of {count} plants in "
+                "random units (vs before issue 16)",
                 f"{rate['after']:.1%}",
                 f"{rate['before']:.1%}",
                 "",

@@ -443,7 +443,10 @@ def test_solver_options_reach_the_solver():
     Acl, Ccl = p.A + p.B1 @ res.K, p.C + p.D @ res.K
     W = sla.solve_continuous_lyapunov(Acl, -p.B2 @ p.B2.T)
     true = float(np.sqrt(np.trace(Ccl @ W @ Ccl.T)))
-    assert true <= res.norm <= true * (1 + 1e-6)  # the gain's norm, certified
+    # the gain's norm, certified, with the floor above its own Lyapunov norm
+    from helpers.lmi._gain import NORM_FLOOR
+
+    assert true * (1 + NORM_FLOOR) * (1 - 1e-12) <= res.norm <= true * (1 + 1e-5)
     assert opt * (1 - 1e-7) <= res.norm <= opt * (1 + 5e-2)
 
 
@@ -620,7 +623,12 @@ def test_the_books_plants_take_the_unscaled_path():
     A, B1, B2 = linearize_hover(p)
     ch = performance_channels(p)
     res = hinf_state_feedback(A, B1, B2, ch.C1, ch.D11, ch.D12)
-    assert res.extra["scaling"] == {"state": None, "input": None, "up_front": False}
+    assert res.extra["scaling"] == {
+        "state": None,
+        "input": None,
+        "output": 1.0,
+        "up_front": False,
+    }
     assert res.extra["steps"] == (
         "the optimum: certified (solver status 'optimal', relative margin "
         f"{res.extra['relative_margin']:.2g})",
@@ -646,6 +654,33 @@ def test_a_badly_scaled_plant_is_balanced_first_and_certified_on_the_original():
     assert res.norm == pytest.approx(h2_optimum(p)[0], rel=1e-4)
 
 
+@pytest.mark.parametrize("kind", ["hinf", "h2", "l1"])
+def test_large_output_weights_are_scaled_and_the_bound_scales_with_them(kind):
+    # z weighted by 1e4: every closed-loop norm is 1e4 times the unweighted one, so
+    # the optimum is; the solve runs with the output scaled back near 1 (recorded)
+    p = PLANTS[1]
+    nz, nw = p.C.shape[0], p.B2.shape[1]
+    D11 = np.zeros((nz, nw))
+
+    def design(w):
+        C, D = w * p.C, w * p.D
+        if kind == "hinf":
+            return hinf_state_feedback(p.A, p.B1, p.B2, C, D11, D)
+        if kind == "h2":
+            return h2_state_feedback(p.A, p.B1, p.B2, C, D)
+        return l1_state_feedback(p.A, p.B1, p.B2, C, D11, D, 0.5)
+
+    ref, big = design(1.0), design(1e4)
+    assert "outputs x 2^-1" in big.extra["steps"][0]  # 2^-13 or 2^-14: 1e4 ref.norm
+    assert big.norm == pytest.approx(1e4 * ref.norm, rel=1e-4)
+    Acl, Ccl = p.A + p.B1 @ big.K, 1e4 * (p.C + p.D @ big.K)
+    assert _hurwitz(Acl)
+    if kind == "h2":
+        assert h2_norm(Acl, p.B2, Ccl) <= big.norm * (1 + 1e-9)
+    if kind == "hinf":
+        assert not hamiltonian_has_axis_eig(Acl, p.B2, Ccl, D11, big.norm)
+
+
 def test_the_check_is_relative_but_never_accepts_an_indefinite_block():
     from helpers.lmi._blocks import _check_blocks
 
@@ -658,3 +693,18 @@ def test_the_check_is_relative_but_never_accepts_an_indefinite_block():
     worst, rel, ok = _check_blocks([(bad, +1)])
     assert not ok and worst > 0
     assert not _check_blocks([(-big, +1)])[2] and _check_blocks([(-big, -1)])[2]
+
+
+def test_the_property_tests_hinf_oracle_finds_the_peak_and_only_the_peak():
+    # 1/(s+1): peak 1 at w = 0; a lightly damped mode: peak 1/(2 zeta sqrt(1 -
+    # zeta^2)) at w = sqrt(1 - 2 zeta^2) (wn = 1)
+    from problems import hinf_norm_reaches
+
+    one = (np.array([[-1.0]]), np.array([[1.0]]), np.array([[1.0]]), np.zeros((1, 1)))
+    assert hinf_norm_reaches(*one, 0.999) and not hinf_norm_reaches(*one, 1.001)
+    z = 0.05
+    A = np.array([[0.0, 1.0], [-1.0, -2 * z]])
+    res = (A, np.array([[0.0], [1.0]]), np.array([[1.0, 0.0]]), np.zeros((1, 1)))
+    peak = 1 / (2 * z * np.sqrt(1 - z**2))
+    assert hinf_norm_reaches(*res, peak * (1 - 1e-6))
+    assert not hinf_norm_reaches(*res, peak * (1 + 1e-6))

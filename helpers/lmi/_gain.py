@@ -34,7 +34,7 @@ Vertex = dict[str, np.ndarray]
 #: Relative steps above the gain's own norm, and the strictness terms, tried in
 #: this order (the first certified candidate wins, so the bound is the least).
 DELTAS = (1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3, 1e-2)
-EPSILONS = (1e-10, 1e-8, 1e-6)
+EPSILONS = (1e-10, 1e-8, 1e-6, 1e-4, 1e-2)
 
 
 def _hurwitz(M: np.ndarray) -> bool:
@@ -77,12 +77,13 @@ def _hinf(v: Vertex, K: np.ndarray) -> Iterator[tuple[np.ndarray, dict, float]]:
 
 
 def _h2(v: Vertex, K: np.ndarray) -> Iterator[tuple[np.ndarray, dict, float]]:
-    """(X, values, trace Q) for the H2 LMIs of ``K``."""
+    """(X, values, trace Q) for the H2 LMIs of ``K``, least trace Q first."""
     Acl, Bw = v["A"] + v["B1"] @ K, v["B2"]
     Ccl = v["C2"] + v["D22"] @ K
     n = Acl.shape[0]
     BB = Bw @ Bw.T
     scale = max(float(np.linalg.norm(BB, 2)), np.finfo(float).tiny)
+    out = []
     for eps in EPSILONS:
         X = sla.solve_continuous_lyapunov(Acl, -(BB + eps * scale * np.eye(n)))
         X = (X + X.T) / 2
@@ -92,7 +93,8 @@ def _h2(v: Vertex, K: np.ndarray) -> Iterator[tuple[np.ndarray, dict, float]]:
         floor = max(float(d.max()), np.finfo(float).tiny)
         for rel in EPSILONS:
             Q = CXC + rel * np.diag(np.maximum(d, 1e-3 * floor))
-            yield X, {"Q": Q}, float(np.trace(Q))
+            out.append((X, {"Q": Q}, float(np.trace(Q))))
+    yield from sorted(out, key=lambda c: c[2])
 
 
 def _least_zeta(X, Ccl, D, mu, lam, hi) -> float:
@@ -207,10 +209,36 @@ def candidates(
     else:  # pragma: no cover - the engine asks only for these kinds
         raise ValueError(f"kind must be 'hinf', 'h2' or 'l1'; got {kind!r}")
     try:
+        floor = _norm_floor(kind, v, K)
         for Xh, vals, level in gen:
+            if level < floor:  # below the closed loop's own norm, by rounding
+                continue
             yield Xh * tx[:, None] * tx[None, :], vals, level
     except (np.linalg.LinAlgError, ValueError, ArithmeticError):
         return
+
+
+#: How far above the closed loop's own norm, computed in the caller's
+#: coordinates, a candidate's bound must be (relative, on the norm).
+NORM_FLOOR = 2e-6
+
+
+def _norm_floor(kind: str, v: Vertex, K: np.ndarray) -> float:
+    """The least level a candidate may claim: the closed loop's H-infinity norm
+    (Hamiltonian bisection), or its H2 norm squared (Lyapunov), computed on the
+    plant as given, times ``1 + NORM_FLOOR``. The candidates are computed in
+    balanced coordinates; with a large gain the two computations differ by
+    more than the candidates' steps above the norm, and a bound must hold in
+    both. Zero for ``"l1"`` (no closed form of the norm)."""
+    Acl = v["A"] + v["B1"] @ K
+    if kind == "hinf":
+        C, D = v["C1"] + v["D12"] @ K, v["D11"]
+        return _hinf_norm(Acl, v["B2"], C, D) * (1.0 + NORM_FLOOR)
+    if kind == "h2":
+        C = v["C2"] + v["D22"] @ K
+        W = sla.solve_continuous_lyapunov(Acl, -v["B2"] @ v["B2"].T)
+        return float(np.trace(C @ W @ C.T)) * (1.0 + NORM_FLOOR) ** 2
+    return 0.0
 
 
 _CHANNEL = {"hinf": ("C1", "D12"), "h2": ("C2", "D22"), "l1": ("C3", "D32")}

@@ -186,6 +186,11 @@ def _evaluate(
         held = bool(np.all(np.asarray(got == want)))
         return held, _fmt(got, unit), f"= {_fmt(want, unit)}"
 
+    if np.size(measured) == 0 and not isinstance(measured, str):
+        # nothing was measured (a selection that an edit left empty, e.g. "the poles
+        # beyond -1e6"): a claim about its values does not hold
+        _, _, want = _evaluate(np.nan, spec, rtol, atol, unit)
+        return False, "nothing (an empty selection)", want
     x = _real_array("the measured value", measured)
     parts: list[str] = []
     ok = np.ones(x.shape, dtype=bool)

@@ -144,3 +144,15 @@ def test_interactive_note_in_ipython(monkeypatch) -> None:
         "measured <code>4.2 dB</code>" in page
         and "expected <code>&gt; 6 dB</code>" in page
     )
+
+
+def test_a_claim_about_an_empty_selection_does_not_hold() -> None:
+    # "the two poles beyond -1e6 are at -2.3e6": after an edit there may be none; the
+    # claim is then false (not a malformed call), in both modes
+    poles = np.array([-3.0, -40.0])
+    with strict_claims(True), pytest.raises(ClaimFailed, match="nothing"):
+        claim("the poles beyond -1e6", poles[poles < -1e6], close_to=-2.3e6, atol=1e5)
+    with strict_claims(False), pytest.warns(UserWarning, match="nothing"):
+        assert not claim("the poles beyond -1e6", poles[poles < -1e6], below=-1e6)
+    with strict_claims(False), pytest.raises(ValueError, match="needs a tolerance"):
+        claim("still malformed", [], close_to=1.0)

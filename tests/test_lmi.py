@@ -708,3 +708,25 @@ def test_the_property_tests_hinf_oracle_finds_the_peak_and_only_the_peak():
     peak = 1 / (2 * z * np.sqrt(1 - z**2))
     assert hinf_norm_reaches(*res, peak * (1 - 1e-6))
     assert not hinf_norm_reaches(*res, peak * (1 + 1e-6))
+
+
+@pytest.mark.parametrize("backoff", [0.01, 0.001])
+def test_quadcopter_hinf_design_close_to_its_optimum_is_certified(backoff):
+    # Chapter 14 (and 19) with a smaller back-off: 1 % and 0.1 % above gamma* the
+    # solver's points fail the check (X nearly singular near the infimum); a design
+    # exists (the Riccati central gain below the bound). Checked here without the
+    # solver: the closed loop is stable and its norm is below the returned bound,
+    # which is below the requested one.
+    from helpers.quadcopter import QuadParams, linearize_hover, performance_channels
+
+    p = QuadParams()
+    A, B1, B2 = linearize_hover(p)
+    ch = performance_channels(p)
+    res = hinf_state_feedback(A, B1, B2, ch.C1, ch.D11, ch.D12, backoff=backoff)
+    asked = (1 + backoff) * res.extra["optimum"]
+    Acl, Ccl = A + B1 @ res.K, ch.C1 + ch.D12 @ res.K
+    assert np.linalg.eigvals(Acl).real.max() < 0
+    assert res.norm <= asked * (1 + 1e-12)
+    assert not hamiltonian_has_axis_eig(Acl, B2, Ccl, ch.D11, res.norm)
+    # and the bound is not far below what was asked for (the design is not the optimum)
+    assert res.norm > res.extra["optimum"] * (1 - 1e-6)

@@ -400,6 +400,19 @@ def _synthesize(
                 got = analytic((np.eye(K.shape[1]), K), None, name, "no solver")
                 if got is not None:
                     return got
+        if (
+            cap is not None
+            and spec.gain_kind == "hinf"
+            and len(verts) == 1
+            and (last is None or last.status != cp.USER_LIMIT)
+        ):  # a bound asked for: the Riccati central gains just below it
+            for K in _gain.central_gains_below(verts, level_to_norm(cap)):
+                got = analytic(
+                    (np.eye(K.shape[1]), K), cap,
+                    "the Riccati central gain below the requested bound", "no solver",
+                )  # fmt: skip
+                if got is not None:
+                    return got
         if cap is None and values:
             best = max(values)  # unverified values: some may be below the optimum
             for delta in _BOUND_STEPS:

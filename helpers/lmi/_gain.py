@@ -274,6 +274,8 @@ def riccati_gain(kind: str, verts: list[Vertex], known: dict) -> np.ndarray | No
 
 #: How far above the Riccati infimum of gamma the central gains are formed.
 CENTRAL_DELTAS = (1e-6, 1e-5, 1e-4, 1e-3, 1e-2, 1e-1)
+#: Relative distances below a requested bound of the central gains tried there.
+BELOW_DELTAS = (1e-3, 1e-4, 1e-5, 1e-6)
 
 
 def _full_information(w: Vertex, gamma: float) -> np.ndarray | None:
@@ -315,7 +317,6 @@ def central_gains(verts: list[Vertex], hint: float | None) -> Iterator[np.ndarra
     (v,) = verts
     tx, tu = _scaling.balance(verts)
     (w,) = _scaling.apply(verts, tx, tu)
-    nw = w["B2"].shape[1]
     lo = float(np.linalg.norm(w["D11"], 2)) * (1 + 1e-9) + 1e-300
     hi = hint if hint is not None and np.isfinite(hint) and hint > lo else 1.0
     for _ in range(200):  # an upper level where the Riccati solution exists
@@ -336,20 +337,46 @@ def central_gains(verts: list[Vertex], hint: float | None) -> Iterator[np.ndarra
             lo = mid
         if hi / max(lo, 1e-300) < 1 + 1e-9:
             break
+    for delta in CENTRAL_DELTAS:
+        K = _central_gain(w, tx, tu, hi * (1.0 + delta))
+        if K is not None:
+            yield K
+
+
+def _central_gain(
+    w: Vertex, tx: np.ndarray, tu: np.ndarray, gamma: float
+) -> np.ndarray | None:
+    """The full-information central gain at level ``gamma`` of the balanced plant
+    ``w``, mapped back to the caller's units (None where the Riccati solution does not
+    exist: ``gamma`` at or below the infimum)."""
+    P = _full_information(w, gamma)
+    if P is None:
+        return None
+    nw = w["B2"].shape[1]
     D = np.hstack([w["D11"], w["D12"]])
     B = np.hstack([w["B2"], w["B1"]])
-    for delta in CENTRAL_DELTAS:
-        g = hi * (1.0 + delta)
-        P = _full_information(w, g)
-        if P is None:
-            continue
-        R = D.T @ D
-        R[:nw, :nw] -= g**2 * np.eye(nw)
-        try:
-            F = -np.linalg.solve(R, B.T @ P + D.T @ w["C1"])
-        except np.linalg.LinAlgError:
-            continue
-        Kh = F[nw:]
-        K = Kh * tu[:, None] / tx[None, :]
-        if np.all(np.isfinite(K)):
+    R = D.T @ D
+    R[:nw, :nw] -= gamma**2 * np.eye(nw)
+    try:
+        F = -np.linalg.solve(R, B.T @ P + D.T @ w["C1"])
+    except np.linalg.LinAlgError:
+        return None
+    K = F[nw:] * tu[:, None] / tx[None, :]
+    return K if np.all(np.isfinite(K)) else None
+
+
+def central_gains_below(verts: list[Vertex], gamma: float) -> Iterator[np.ndarray]:
+    """Central gains at levels just below a requested H-infinity bound ``gamma``.
+
+    The closed loop of the full-information central gain at level ``g`` has a norm
+    below ``g``, so each of these (at ``g = gamma (1 - d)``, ``d`` of
+    :data:`BELOW_DELTAS`, largest first) is a proposal for a design at the bound
+    ``gamma`` when the solver's points fail the check; each is certified by
+    :func:`candidates` and the engine's independent check, never trusted.
+    """
+    tx, tu = _scaling.balance(verts)
+    (w,) = _scaling.apply(verts, tx, tu)
+    for d in BELOW_DELTAS:
+        K = _central_gain(w, tx, tu, gamma * (1.0 - d))
+        if K is not None:
             yield K

@@ -450,6 +450,10 @@ def lyapunov_stability(
     VerificationError
         The solver's answer contradicts the eigenvalues (single matrix) or fails the
         check.
+    LMIError
+        The solver stopped without a point to check. A point with status
+        ``optimal_inaccurate`` is accepted when it passes the check (the reason says
+        so).
 
     References
     ----------
@@ -486,17 +490,28 @@ def lyapunov_stability(
             else "no common quadratic Lyapunov function for all the matrices"
         )
         return StabilityCertificate(False, None, prob.status, reason, max_re)
-    if prob.status != cp.OPTIMAL:
+    inaccurate = prob.status == cp.OPTIMAL_INACCURATE
+    if (prob.status != cp.OPTIMAL and not inaccurate) or P.value is None:
         raise LMIError(
-            f"Lyapunov stability test: solver {s} returned status {prob.status!r}"
+            f"Lyapunov stability test: solver {s} returned status {prob.status!r} "
+            "without a point to check; scale the matrices to similar sizes (the answer "
+            "does not change with A -> c A, c > 0) or try solver='SCS'"
         )
     Pv = _sym(np.asarray(P.value))
     worst = _worst_eig([(Pv, +1)] + [(v["A"].T @ Pv + Pv @ v["A"], -1) for v in verts])
     if not worst < 0:
         raise VerificationError(
-            "Lyapunov stability test: returned P fails the check (worst eigenvalue "
-            f"{worst:.3g})"
+            f"Lyapunov stability test: the P returned (solver status {prob.status!r}) "
+            f"fails the independent check (worst eigenvalue {worst:.3g}), so neither a "
+            "common Lyapunov function nor its absence is established; scale the "
+            "matrices to similar sizes (A -> c A, c > 0, does not change the answer) "
+            "or try solver='SCS'"
         )
+    how = " (the solver reported 'optimal_inaccurate')" if inaccurate else ""
     return StabilityCertificate(
-        True, Pv, prob.status, "P > 0 with A'P + PA < 0 found and verified", max_re
+        True,
+        Pv,
+        prob.status,
+        f"P > 0 with A'P + PA < 0 found and verified{how}",
+        max_re,
     )
